@@ -1,0 +1,60 @@
+cmake_minimum_required(VERSION 3.21)
+project(millsim VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Which Kokkos execution space the particle kernels run on. "Default" takes
+# Kokkos' default (the most parallel backend it was built with, e.g. CUDA or
+# OpenMP); Serial and OpenMP pin it, so one Kokkos install serves both builds.
+set(MILLSIM_EXECUTION_SPACE "Default" CACHE STRING "Kokkos execution space: Default, Serial, OpenMP")
+set_property(CACHE MILLSIM_EXECUTION_SPACE PROPERTY STRINGS Default Serial OpenMP)
+option(MILLSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MILLSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(MILLSIM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+# scripts/setup records where it installed Kokkos; an explicit Kokkos_ROOT
+# (or a Kokkos on the default search path, e.g. a user's CUDA build) wins.
+if(NOT Kokkos_ROOT AND NOT DEFINED ENV{Kokkos_ROOT} AND EXISTS "${CMAKE_SOURCE_DIR}/build/kokkos-prefix")
+  file(STRINGS "${CMAKE_SOURCE_DIR}/build/kokkos-prefix" _millsim_kokkos_prefix LIMIT_COUNT 1)
+  set(Kokkos_ROOT "${_millsim_kokkos_prefix}")
+endif()
+find_package(Kokkos 3.4 CONFIG REQUIRED)
+if(MILLSIM_EXECUTION_SPACE STREQUAL "OpenMP")
+  kokkos_check(DEVICES OpenMP)
+elseif(MILLSIM_EXECUTION_SPACE STREQUAL "Serial")
+  kokkos_check(DEVICES Serial)
+elseif(NOT MILLSIM_EXECUTION_SPACE STREQUAL "Default")
+  message(FATAL_ERROR "MILLSIM_EXECUTION_SPACE must be Default, Serial or OpenMP, not '${MILLSIM_EXECUTION_SPACE}'")
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CGAL REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(toml11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+
+# Warnings apply to project code only (third-party headers come in as SYSTEM).
+add_library(millsim_warnings INTERFACE)
+target_compile_options(millsim_warnings INTERFACE -Wall -Wextra -Wpedantic)
+if(MILLSIM_SANITIZE)
+  target_compile_options(millsim_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(millsim_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+add_subdirectory(kernels)
+add_subdirectory(geometry)
+add_subdirectory(solver)
+
+if(MILLSIM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MILLSIM_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

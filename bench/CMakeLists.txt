@@ -1,0 +1,12 @@
+find_package(benchmark REQUIRED)
+
+add_library(millsim_bench_main STATIC bench_main.cpp)
+target_link_libraries(millsim_bench_main PUBLIC benchmark::benchmark millsim_kernels PRIVATE millsim_warnings)
+
+# One Google Benchmark program per kernel family; bench/run runs them all.
+function(millsim_benchmark name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE millsim_bench_main millsim_solver millsim_warnings)
+endfunction()
+
+millsim_benchmark(bench_motion_integration motion_integration_bench.cpp)

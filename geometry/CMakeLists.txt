@@ -1,0 +1,8 @@
+# Host shapes. CGAL stays inside this folder's .cpp files.
+add_library(millsim_geometry STATIC
+  box_mesh.cpp
+  library_versions.cpp
+  triangle_mesh.cpp
+)
+target_include_directories(millsim_geometry PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(millsim_geometry PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL millsim_warnings)

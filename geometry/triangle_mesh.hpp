@@ -1,0 +1,22 @@
+#pragma once
+// A rigid triangulated shell (casing, shaft, disc, or a box wall): host-side
+// vertices and connectivity. Triangles are wound so that their normal,
+// (b − a) × (c − a), points into the region that holds the media.
+
+#include <Eigen/Core>
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace millsim::geometry {
+
+struct TriangleMesh {
+  std::string name;
+  std::vector<Eigen::Vector3d> vertices;     // m
+  std::vector<std::array<int, 3>> triangles;  // vertex indices
+
+  double surface_area() const;  // m²
+};
+
+}  // namespace millsim::geometry

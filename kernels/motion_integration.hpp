@@ -1,0 +1,21 @@
+#pragma once
+// Velocity-Verlet (kick-drift-kick) for translation and rotation. Second order
+// and symplectic; exact for a constant force, which the ballistic test uses.
+//   v(t+dt/2) = v(t) + dt/2 · (F/m + g)      half_kick
+//   x(t+dt)   = x(t) + dt · v(t+dt/2)        drift
+//   (forces recomputed at x(t+dt))
+//   v(t+dt)   = v(t+dt/2) + dt/2 · (F/m + g) half_kick
+
+#include "particle_state.hpp"
+
+#include <array>
+
+namespace millsim {
+
+using Vector3 = std::array<Real, 3>;
+
+void half_kick(const ParticleState& state, const Vector3& gravity, Real time_step);
+void drift(const ParticleState& state, Real time_step);
+void clear_forces(const ParticleState& state);
+
+}  // namespace millsim

@@ -1,0 +1,41 @@
+#pragma once
+// Grinding-media state as structure of arrays: one Kokkos View per field, so
+// a kernel touches only the fields it needs and loads coalesce on a GPU.
+
+#include "types.hpp"
+
+#include <string>
+
+namespace millsim {
+
+struct ParticleState {
+  View<Real* [3]> position;          // m
+  View<Real* [3]> velocity;          // m/s
+  View<Real* [3]> angular_velocity;  // rad/s
+  View<Real* [3]> force;             // N, sum of contact and fluid forces this step
+  View<Real* [3]> torque;            // N·m, about the particle centre
+  View<Real*> radius;                // m
+  View<Real*> mass;                  // kg
+  View<Real*> inertia;               // kg·m², moment of inertia of a solid sphere, 2/5·m·r²
+  View<int*> material;               // index into the scene's material list
+  View<int*> id;                     // stable identifier, survives reordering
+
+  ParticleState() = default;
+  explicit ParticleState(std::size_t count)
+      : position("millsim::position", count),
+        velocity("millsim::velocity", count),
+        angular_velocity("millsim::angular_velocity", count),
+        force("millsim::force", count),
+        torque("millsim::torque", count),
+        radius("millsim::radius", count),
+        mass("millsim::mass", count),
+        inertia("millsim::inertia", count),
+        material("millsim::material", count),
+        id("millsim::id", count)
+  {
+  }
+
+  std::size_t size() const { return radius.extent(0); }
+};
+
+}  // namespace millsim

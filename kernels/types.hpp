@@ -1,0 +1,88 @@
+#pragma once
+// The one place where millsim meets Kokkos' spelling. Everything that differs
+// between Kokkos 3.4 (Debian's sources) and 4.x (a user's CUDA build) is
+// wrapped here and nowhere else.
+
+#include <Kokkos_Core.hpp>
+
+#include <cstdlib>
+#include <string>
+
+namespace millsim {
+
+#if defined(MILLSIM_EXECUTION_SPACE_SERIAL)
+using ExecutionSpace = Kokkos::Serial;
+#elif defined(MILLSIM_EXECUTION_SPACE_OPENMP)
+using ExecutionSpace = Kokkos::OpenMP;
+#else
+using ExecutionSpace = Kokkos::DefaultExecutionSpace;
+#endif
+using MemorySpace = ExecutionSpace::memory_space;
+using DeviceType = Kokkos::Device<ExecutionSpace, MemorySpace>;
+
+// Double throughout: explicit DEM over 1e7 steps accumulates round-off that
+// single precision cannot carry (positions ~0.1 m, displacements ~1e-9 m/step).
+using Real = double;
+
+template <class T>
+using View = Kokkos::View<T, DeviceType>;
+template <class T>
+using HostMirror = typename View<T>::HostMirror;
+// Read-only gathers: on GPUs RandomAccess maps to the texture cache.
+template <class T>
+using ConstRandomView = Kokkos::View<const T, DeviceType, Kokkos::MemoryTraits<Kokkos::RandomAccess>>;
+
+using RangePolicy = Kokkos::RangePolicy<ExecutionSpace>;
+
+inline RangePolicy range(std::size_t n) { return RangePolicy(0, n); }
+
+// Math functions moved from Kokkos::Experimental to Kokkos in 3.7.
+namespace math {
+#if KOKKOS_VERSION >= 30700
+using Kokkos::fabs;
+using Kokkos::isfinite;
+using Kokkos::sqrt;
+#else
+using Kokkos::Experimental::fabs;
+using Kokkos::Experimental::isfinite;
+using Kokkos::Experimental::sqrt;
+#endif
+}  // namespace math
+
+// Kokkos before 3.7 joins reduction values through volatile references; a
+// custom reduction type then needs a volatile operator+= as well.
+#define MILLSIM_KOKKOS_VOLATILE_JOIN (KOKKOS_VERSION < 30700)
+
+// "3.4.1" from KOKKOS_VERSION = major*10000 + minor*100 + patch.
+inline std::string kokkos_version_string()
+{
+  const int v = KOKKOS_VERSION;
+  return std::to_string(v / 10000) + "." + std::to_string((v / 100) % 100) + "." + std::to_string(v % 100);
+}
+
+inline std::string execution_space_name() { return ExecutionSpace::name(); }
+
+// Worker threads of the execution space (1 for Serial). The instance call
+// works both where concurrency() is static (3.x) and a member (4.x).
+inline int execution_space_concurrency() { return static_cast<int>(ExecutionSpace().concurrency()); }
+
+// Kokkos 4 replaced InitArguments with InitializationSettings.
+// threads <= 0 leaves the choice to Kokkos (OMP_NUM_THREADS, else all cores).
+inline void initialize_kokkos(int threads)
+{
+  // Kokkos warns on every start when OMP_PROC_BIND is unset; "false" is what
+  // the OpenMP runtime does when it is unset, so this only drops the warning.
+  // A user's own OMP_PROC_BIND (spread, close, ...) is kept.
+  setenv("OMP_PROC_BIND", "false", 0);
+#if KOKKOS_VERSION >= 30700
+  Kokkos::InitializationSettings settings;
+  if (threads > 0) settings.set_num_threads(threads);
+  Kokkos::initialize(settings);
+#else
+  Kokkos::InitArguments arguments;
+  if (threads > 0) arguments.num_threads = threads;
+  Kokkos::initialize(arguments);
+#endif
+}
+
+}  // namespace millsim

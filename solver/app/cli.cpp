@@ -1,0 +1,146 @@
+#include "cli.hpp"
+
+#include "kernels/types.hpp"
+#include "solver/build_info.hpp"
+#include "solver/errors.hpp"
+#include "solver/run/simulation.hpp"
+#include "solver/scene/scene.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <filesystem>
+#include <optional>
+
+namespace millsim::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Kokkos for the lifetime of a subcommand that launches kernels.
+class KokkosSession {
+public:
+  KokkosSession(bool manage, int threads) : manage_(manage)
+  {
+    if (manage_) initialize_kokkos(threads);
+  }
+  ~KokkosSession()
+  {
+    if (manage_) Kokkos::finalize();
+  }
+  KokkosSession(const KokkosSession&) = delete;
+  KokkosSession& operator=(const KokkosSession&) = delete;
+
+private:
+  bool manage_;
+};
+
+void print_info(std::ostream& out)
+{
+  const auto line = [&](const std::string& key, const std::string& value) {
+    std::string padded = key + ":";
+    padded.resize(std::max<std::size_t>(padded.size() + 1, 18), ' ');
+    out << padded << value << "\n";
+  };
+  line("millsim", millsim_version());
+  line("build type", build_type());
+  line("Kokkos", kokkos_version_string());
+  line("execution space", execution_space_name());
+  line("threads", std::to_string(execution_space_concurrency()));
+  for (const auto& [name, value] : build_features()) line(name, value);
+}
+
+fs::path checked_output_directory(const std::string& requested, const std::string& scene_file)
+{
+  const fs::path directory = requested.empty() ? fs::path("runs") / fs::path(scene_file).stem() : fs::path(requested);
+  std::error_code error;
+  if (fs::exists(directory, error) && !fs::is_directory(directory, error))
+    throw InputError(InputIssue{"command line", 0, "--out", directory.string(), "expected a directory, and this is a file"});
+  fs::create_directories(directory, error);
+  if (error)
+    throw InputError(InputIssue{"command line", 0, "--out", directory.string(), "expected a directory millsim can create: " + error.message()});
+  return directory;
+}
+
+}  // namespace
+
+int run_cli(int argc, const char* const* argv, const CliEnvironment& env)
+{
+  CLI::App app{"millsim " + millsim_version() + ": simulator of wet stirred media mills (DEM + PFEM + rigid FEM shells)", "millsim"};
+  app.require_subcommand(1, 1);
+  app.set_version_flag("--version", millsim_version());
+  app.footer("Exit status: 0 success, 1 other error, 2 invalid input, 3 numerical failure detected.");
+
+  std::string scene_file, out_dir;
+  std::vector<std::string> overrides;
+  bool quiet = false;
+  int threads = 0;
+
+  CLI::App* run = app.add_subcommand("run", "Run a scene and write the run directory");
+  run->add_option("scene", scene_file, "Scene file (TOML, SI units)")->required();
+  run->add_option("--out,-o", out_dir, "Run directory (default: runs/<scene file stem>)");
+  run->add_option("--set", overrides, "Override a scene key: key.path=value (repeatable)")->allow_extra_args(false);
+  run->add_flag("--quiet,-q", quiet, "No progress line and no timing table");
+  run->add_option("--threads", threads, "Kokkos threads (default: OMP_NUM_THREADS, else all cores)")->check(CLI::PositiveNumber);
+
+  CLI::App* check = app.add_subcommand("check", "Validate a scene and print it with every default filled in");
+  check->add_option("scene", scene_file, "Scene file (TOML, SI units)")->required();
+  check->add_option("--set", overrides, "Override a scene key: key.path=value (repeatable)")->allow_extra_args(false);
+
+  CLI::App* info = app.add_subcommand("info", "Print version, Kokkos execution space, threads, build type and features");
+  info->add_option("--threads", threads, "Kokkos threads (default: OMP_NUM_THREADS, else all cores)")->check(CLI::PositiveNumber);
+
+  CLI::App* reference = app.add_subcommand("scene-reference", "Print the scene key reference (docs/scene-reference.md) as Markdown");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    env.out << app.help();
+    return exit_success;
+  } catch (const CLI::CallForVersion&) {
+    env.out << millsim_version() << "\n";
+    return exit_success;
+  } catch (const CLI::ParseError& e) {
+    env.err << "millsim: " << e.what() << " (millsim --help lists the commands)\n";
+    return exit_invalid_input;
+  }
+
+  try {
+    if (reference->parsed()) {
+      env.out << scene::scene_reference_markdown();
+      return exit_success;
+    }
+    if (info->parsed()) {
+      KokkosSession kokkos(env.manage_kokkos, threads);
+      print_info(env.out);
+      return exit_success;
+    }
+    const scene::Scene scene = scene::load_scene(scene_file, overrides);
+    if (check->parsed()) {
+      env.out << scene::resolved_scene_toml(scene.resolved, millsim_version());
+      return exit_success;
+    }
+    run::RunOptions options;
+    options.output_directory = checked_output_directory(out_dir, scene_file);
+    options.show_progress = !quiet;
+    options.progress_on_terminal = env.stderr_is_terminal;
+    KokkosSession kokkos(env.manage_kokkos, threads);
+    const run::RunResult result = run::run_simulation(scene, options, env.err);
+    if (!quiet)
+      env.err << "millsim: " << result.steps << " steps, " << result.simulated_time << " s simulated in " << result.wall_time
+              << " s; results in " << options.output_directory.string() << "\n";
+    env.out << options.output_directory.string() << "\n";
+    return exit_success;
+  } catch (const InputError& e) {
+    for (const auto& issue : e.issues()) env.err << issue.message() << "\n";
+    return exit_invalid_input;
+  } catch (const SimulationError& e) {
+    env.err << "millsim: " << e.what() << "\n";
+    return exit_numerical_failure;
+  } catch (const std::exception& e) {
+    env.err << "millsim: error: " << e.what() << "\n";
+    return exit_other_error;
+  }
+}
+
+}  // namespace millsim::app

@@ -1,0 +1,32 @@
+#pragma once
+// Every copy of particle data between host and device goes through here, so
+// the transfers of a run can be read off one file.
+
+#include "kernels/particle_state.hpp"
+#include "solver/io/results_frame.hpp"
+
+#include <array>
+#include <vector>
+
+namespace millsim::coupling {
+
+// Host description of the initial particles (one entry per particle).
+struct InitialParticles {
+  std::vector<std::array<double, 3>> position;  // m
+  std::vector<std::array<double, 3>> velocity;  // m/s
+  std::vector<double> radius;                   // m
+  std::vector<double> density;                  // kg/m³
+  std::vector<int> material;
+};
+
+// Allocates the device state and fills it: mass m = ρ·4/3·π·r³ and the
+// solid-sphere inertia I = 2/5·m·r²; ids 0..n−1 in input order.
+ParticleState upload_particles(const InitialParticles& initial);
+
+// Copies the particle fields that the results carry to the host.
+io::PointSet particle_snapshot(const ParticleState& state);
+
+// The stable id of the particle at a device index (for error messages).
+int particle_id_at(const ParticleState& state, int index);
+
+}  // namespace millsim::coupling

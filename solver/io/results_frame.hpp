@@ -1,0 +1,44 @@
+#pragma once
+// Host-side snapshot of everything one output time writes to results.h5:
+// point sets (particles, later fluid nodes) and triangle meshes, each with
+// named fields.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace millsim::io {
+
+struct Field {
+  std::string name;  // "velocity"
+  std::string unit;  // "m/s"
+  int components = 1;  // 1 (scalar) or 3 (vector)
+  std::vector<double> values;          // real fields, entity-major
+  std::vector<std::int32_t> integers;  // integer fields (ids, material indices)
+
+  bool is_integer() const { return values.empty() && !integers.empty(); }
+  std::size_t entity_count() const { return (is_integer() ? integers.size() : values.size()) / components; }
+};
+
+struct PointSet {
+  std::string name;                // HDF5 group and ParaView block name
+  std::vector<double> positions;   // m, 3 per point
+  std::vector<Field> point_fields;
+  std::size_t size() const { return positions.size() / 3; }
+};
+
+struct MeshSnapshot {
+  std::string name;
+  std::vector<double> vertices;          // m, 3 per vertex
+  std::vector<std::int32_t> triangles;   // 3 vertex indices per triangle
+  std::vector<Field> cell_fields;        // one value (or vector) per triangle
+};
+
+struct ResultsFrame {
+  double time = 0;  // s
+  long long step = 0;
+  std::vector<PointSet> point_sets;
+  std::vector<MeshSnapshot> meshes;
+};
+
+}  // namespace millsim::io

@@ -1,0 +1,20 @@
+#pragma once
+// What a scene builds before the time loop: the particle state on the device
+// and the wall meshes on the host.
+
+#include "geometry/triangle_mesh.hpp"
+#include "kernels/particle_state.hpp"
+#include "solver/scene/scene.hpp"
+
+#include <vector>
+
+namespace millsim::run {
+
+struct World {
+  ParticleState particles;
+  std::vector<geometry::TriangleMesh> walls;
+};
+
+World build_world(const scene::Scene& scene);
+
+}  // namespace millsim::run

@@ -1,0 +1,30 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(millsim_test_main STATIC test_main.cpp)
+target_link_libraries(millsim_test_main PUBLIC GTest::gtest millsim_kernels PRIVATE millsim_warnings)
+
+# millsim_test(NAME LABEL SOURCES...): one GoogleTest binary, each of its
+# tests a CTest test carrying LABEL (unit, verification or slow).
+function(millsim_test name label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE millsim_test_main millsim_solver millsim_warnings)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    MILLSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    MILLSIM_EXECUTABLE="$<TARGET_FILE:millsim>"
+    MILLSIM_TEST_VERSION="${PROJECT_VERSION}")
+  add_dependencies(${name} millsim)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+millsim_test(kernels_unit_tests unit kernels/state_diagnostics_test.cpp)
+millsim_test(kernels_verification_tests verification kernels/motion_integration_test.cpp)
+millsim_test(geometry_unit_tests unit geometry/box_mesh_test.cpp)
+millsim_test(solver_unit_tests unit
+  solver/atomic_file_test.cpp
+  solver/results_writer_test.cpp
+  solver/scene_reference_test.cpp
+  solver/scene_validation_test.cpp)
+millsim_test(cli_tests unit app/cli_test.cpp app/run_directory_test.cpp)
+millsim_test(cli_verification_tests verification app/ballistic_run_test.cpp)

@@ -1,0 +1,73 @@
+#pragma once
+// Runs the real millsim executable as a user would, capturing its exit
+// status, stdout and stderr.
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace millsim::testing {
+
+struct ProcessResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+inline std::string slurp(const std::filesystem::path& path)
+{
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+inline std::string shell_quote(const std::string& s)
+{
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// `arguments` are passed to millsim as they are, each quoted; `environment`
+// is prepended to the command (e.g. "OMP_NUM_THREADS=2").
+inline ProcessResult run_millsim(const std::vector<std::string>& arguments, const std::string& environment = "")
+{
+  static int counter = 0;
+  const auto base = std::filesystem::temp_directory_path() / ("millsim_cli_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+  std::string command = environment + " " + shell_quote(MILLSIM_EXECUTABLE);
+  for (const auto& a : arguments) command += " " + shell_quote(a);
+  command += " >" + shell_quote(base.string() + ".out") + " 2>" + shell_quote(base.string() + ".err") + " </dev/null";
+  const int status = std::system(command.c_str());
+  ProcessResult result;
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  result.out = slurp(base.string() + ".out");
+  result.err = slurp(base.string() + ".err");
+  std::filesystem::remove(base.string() + ".out");
+  std::filesystem::remove(base.string() + ".err");
+  return result;
+}
+
+inline std::filesystem::path scratch_directory(const std::string& name)
+{
+  const auto dir = std::filesystem::temp_directory_path() / ("millsim_test_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+inline std::filesystem::path write_text(const std::filesystem::path& file, const std::string& text)
+{
+  std::ofstream(file) << text;
+  return file;
+}
+
+inline std::filesystem::path demo_scene() { return std::filesystem::path(MILLSIM_SOURCE_DIR) / "scenes" / "demo.toml"; }
+
+}  // namespace millsim::testing

@@ -1,0 +1,102 @@
+// Velocity Verlet against the closed form of motion under a constant force:
+// x(t) = x0 + v0·t + ½·a·t², v(t) = v0 + a·t, ω(t) = ω0 + (T/I)·t.
+// The scheme is exact for constant acceleration (its error term involves the
+// third derivative of x), so only round-off separates the two.
+
+#include "kernels/motion_integration.hpp"
+#include "solver/coupling/particle_transfer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace millsim {
+namespace {
+
+coupling::InitialParticles spread_of_particles(int n)
+{
+  coupling::InitialParticles p;
+  for (int i = 0; i < n; ++i) {
+    p.position.push_back({0.01 * i, -0.02 * i, 0.5});
+    p.velocity.push_back({0.3 - 0.01 * i, 0.2, 1.5 + 0.05 * i});
+    p.radius.push_back(1e-3 * (1 + i % 3));
+    p.density.push_back(3900);
+    p.material.push_back(0);
+  }
+  return p;
+}
+
+// Round-off bound: a step changes x and v by a few roundings of the
+// magnitudes in play (eps = 2.2e-16 relative); 8 roundings per step, summed
+// over n steps without cancellation, bounds the accumulated error.
+double round_off_bound(long long steps, double magnitude) { return 8.0 * steps * 2.2e-16 * std::max(1.0, magnitude); }
+
+TEST(MotionIntegration, BallisticFlightMatchesClosedForm)
+{
+  const auto initial = spread_of_particles(37);
+  ParticleState state = coupling::upload_particles(initial);
+  const Vector3 g{0.4, -1.0, -9.81};
+  const double dt = 1e-4;
+  const long long steps = 2000;
+  for (long long s = 0; s < steps; ++s) {
+    half_kick(state, g, dt);
+    drift(state, dt);
+    clear_forces(state);
+    half_kick(state, g, dt);
+  }
+  const double t = steps * dt;
+  auto x = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state.position);
+  auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state.velocity);
+  for (std::size_t i = 0; i < initial.radius.size(); ++i) {
+    for (int d = 0; d < 3; ++d) {
+      const double x_exact = initial.position[i][d] + initial.velocity[i][d] * t + 0.5 * g[d] * t * t;
+      const double v_exact = initial.velocity[i][d] + g[d] * t;
+      EXPECT_NEAR(x(i, d), x_exact, round_off_bound(steps, std::abs(x_exact))) << "particle " << i << " axis " << d;
+      EXPECT_NEAR(v(i, d), v_exact, round_off_bound(steps, std::abs(v_exact))) << "particle " << i << " axis " << d;
+    }
+  }
+}
+
+TEST(MotionIntegration, ConstantForceAndTorqueMatchClosedForm)
+{
+  const auto initial = spread_of_particles(5);
+  ParticleState state = coupling::upload_particles(initial);
+  auto mass = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state.mass);
+  auto inertia = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state.inertia);
+  const Vector3 no_gravity{0, 0, 0};
+  const double force[3] = {1e-3, 0, -2e-3};   // N
+  const double torque[3] = {0, 1e-9, 3e-9};   // N·m
+  Kokkos::parallel_for(
+      "test::set_loads", range(state.size()), KOKKOS_LAMBDA(const int i) {
+        for (int d = 0; d < 3; ++d) {
+          state.force(i, d) = force[d];
+          state.torque(i, d) = torque[d];
+        }
+      });
+  const double dt = 2e-5;
+  const long long steps = 500;
+  for (long long s = 0; s < steps; ++s) {
+    half_kick(state, no_gravity, dt);
+    drift(state, dt);
+    half_kick(state, no_gravity, dt);  // loads unchanged: constant force
+  }
+  const double t = steps * dt;
+  auto x = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state.position);
+  auto w = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state.angular_velocity);
+  for (std::size_t i = 0; i < state.size(); ++i) {
+    // Inertia of a solid sphere, 2/5·m·r², independent of the code's formula.
+    const double r = initial.radius[i];
+    const double m = 3900 * 4.0 / 3.0 * M_PI * r * r * r;
+    EXPECT_NEAR(mass(i), m, 1e-15 * m);
+    EXPECT_NEAR(inertia(i), 0.4 * m * r * r, 1e-15 * m * r * r);
+    for (int d = 0; d < 3; ++d) {
+      const double x_exact = initial.position[i][d] + initial.velocity[i][d] * t + 0.5 * force[d] / m * t * t;
+      EXPECT_NEAR(x(i, d), x_exact, round_off_bound(steps, std::abs(x_exact)));
+      const double w_exact = torque[d] / (0.4 * m * r * r) * t;
+      EXPECT_NEAR(w(i, d), w_exact, round_off_bound(steps, std::abs(w_exact)));
+    }
+  }
+}
+
+}  // namespace
+}  // namespace millsim

@@ -1,0 +1,106 @@
+#pragma once
+// Every kind of bad scene input, each a small edit of one valid scene. Shared
+// by the in-process validation tests and the `millsim check` process tests,
+// so both cover the same list.
+
+#include <ostream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace millsim::testing {
+
+// Lines are numbered in comments so each case can state where its problem is.
+inline const std::string valid_scene =
+    "[simulation]\n"                        // 1
+    "end_time = 0.01\n"                     // 2
+    "time_step = 1e-4\n"                    // 3
+    "\n"                                    // 4
+    "[materials.bead]\n"                    // 5
+    "density = 3900.0\n"                    // 6
+    "\n"                                    // 7
+    "[particles]\n"                         // 8
+    "material = \"bead\"\n"                 // 9
+    "count = 8\n"                           // 10
+    "radius = 1e-3\n"                       // 11
+    "\n"                                    // 12
+    "[particles.region]\n"                  // 13
+    "lower = [0.0, 0.0, 0.0]\n"             // 14
+    "upper = [0.004, 0.004, 0.004]\n";      // 15
+
+struct BadSceneCase {
+  std::string name;
+  std::string scene;                   // the scene text
+  std::vector<std::string> overrides;  // --set arguments
+  std::string key;                     // the key path the message must name ("" for syntax errors)
+  std::string fragment;                // a part of the message that says what is expected
+  int line;                            // the line it must name; 0: none; -1: not checked
+  bool from_set = false;               // the message names "--set" instead of the file
+};
+
+// gtest prints a parameter on failure; the name says which case it is.
+inline void PrintTo(const BadSceneCase& c, std::ostream* out) { *out << c.name; }
+
+inline std::string edit(const std::string& old_text, const std::string& new_text)
+{
+  std::string scene = valid_scene;
+  const auto at = scene.find(old_text);
+  if (at == std::string::npos) throw std::logic_error("test scene has no '" + old_text + "'");
+  return scene.replace(at, old_text.size(), new_text);
+}
+
+inline std::vector<BadSceneCase> bad_scene_cases()
+{
+  const std::string region = "\n[particles.region]\nlower = [0.0, 0.0, 0.0]\nupper = [0.004, 0.004, 0.004]\n";
+  return {
+      {"UnknownKeyWithSuggestion", edit("time_step = 1e-4\n", "time_step = 1e-4\ntme_step = 2e-4\n"), {}, "simulation.tme_step",
+       "unknown key; did you mean simulation.time_step?", 4},
+      {"UnknownSectionWithSuggestion", valid_scene + "\n[outptu]\ninterval = 0.01\n", {}, "outptu", "did you mean output?", -1},
+      {"UnknownKeyWithoutSuggestionListsTheKeys", edit("density = 3900.0\n", "density = 3900.0\ncolour = \"red\"\n"), {},
+       "materials.bead.colour", "keys in [materials.bead] are: density, youngs_modulus", 7},
+      {"NumberGivenAsString", edit("time_step = 1e-4", "time_step = \"fast\""), {}, "simulation.time_step",
+       "expected a finite number > 0 (s)", 3},
+      {"VectorWithTwoComponents", edit("end_time = 0.01\n", "end_time = 0.01\ngravity = [0.0, -9.81]\n"), {}, "simulation.gravity",
+       "expected an array of 3 finite numbers (m/s²)", 3},
+      {"IntegerGivenAsFraction", edit("count = 8", "count = 8.5"), {}, "particles.count", "expected an integer in [1, 100000000]", 10},
+      {"StringGivenAsNumber", edit("material = \"bead\"", "material = 5"), {}, "particles.material", "expected a string", 9},
+      {"MissingRequiredKey", edit("end_time = 0.01\n", ""), {}, "simulation.end_time", "expected a finite number > 0 (s)", 0},
+      {"MissingRequiredSection", edit("[simulation]\nend_time = 0.01\ntime_step = 1e-4\n", ""), {}, "simulation",
+       "expected a table [simulation]", 0},
+      {"MissingRequiredSubsection", edit(region.substr(1), ""), {}, "particles.region", "expected a table [particles.region]", 0},
+      {"NegativeDensity", edit("density = 3900.0", "density = -3900.0"), {}, "materials.bead.density",
+       "expected a finite number > 0 (kg/m³)", 6},
+      {"NegativeRadius", edit("radius = 1e-3", "radius = -1e-3"), {}, "particles.radius", "expected a finite number > 0 (m)", 11},
+      {"ZeroRadius", edit("radius = 1e-3", "radius = 0.0"), {}, "particles.radius", "expected a finite number > 0 (m)", 11},
+      {"PoissonRatioOfOneHalf", edit("density = 3900.0\n", "density = 3900.0\npoisson_ratio = 0.5\n"), {},
+       "materials.bead.poisson_ratio", "expected a finite number in [0, 0.5)", 7},
+      {"NegativePoissonRatio", edit("density = 3900.0\n", "density = 3900.0\npoisson_ratio = -0.1\n"), {},
+       "materials.bead.poisson_ratio", "expected a finite number in [0, 0.5)", 7},
+      {"NegativeFriction", edit("density = 3900.0\n", "density = 3900.0\nsliding_friction = -0.2\n"), {},
+       "materials.bead.sliding_friction", "expected a finite number >= 0", 7},
+      {"DampingAboveCritical", edit("density = 3900.0\n", "density = 3900.0\ndamping_ratio = 1.5\n"), {},
+       "materials.bead.damping_ratio", "expected a finite number in [0, 1]", 7},
+      {"ZeroTimeStep", edit("time_step = 1e-4", "time_step = 0.0"), {}, "simulation.time_step", "expected a finite number > 0 (s)", 3},
+      {"NotANumberTimeStep", edit("time_step = 1e-4", "time_step = nan"), {}, "simulation.time_step", "expected a finite number > 0", 3},
+      {"TimeStepLongerThanTheRun", edit("time_step = 1e-4", "time_step = 0.1"), {}, "simulation.time_step",
+       "expected at most simulation.end_time", 3},
+      {"OutputIntervalBelowTimeStep", valid_scene + "\n[output]\ninterval = 1e-5\n", {}, "output.interval",
+       "expected at least simulation.time_step", 18},
+      {"UnknownMaterial", edit("material = \"bead\"", "material = \"steel\""), {}, "particles.material",
+       "expected the name of a [materials.NAME] table: bead", 9},
+      {"MaterialThatIsNotATable", edit("[materials.bead]\ndensity = 3900.0\n", "[materials]\nbead = 5\n"), {}, "materials.bead",
+       "expected a table [materials.NAME]", 6},
+      {"MoreParticlesThanFit", edit("count = 8", "count = 9"), {}, "particles.count", "expected at most 8", 10},
+      {"InvertedDomain", valid_scene + "\n[domain]\nlower = [0.0, 0.0, 0.0]\nupper = [0.1, -0.1, 0.1]\n", {}, "domain.upper",
+       "expected every component above domain.lower", 19},
+      {"RegionOutsideDomain", valid_scene + "\n[domain]\nlower = [0.0, 0.0, 0.0]\nupper = [0.003, 0.1, 0.1]\n", {},
+       "particles.region.upper", "expected inside the domain", 15},
+      {"TomlSyntaxError", edit("count = 8", "count = = 8"), {}, "", "expected valid TOML", 10},
+      {"SetOutOfRange", valid_scene, {"simulation.time_step=0"}, "simulation.time_step", "expected a finite number > 0 (s)", 0, true},
+      {"SetUnknownKey", valid_scene, {"simulation.timestep=1e-4"}, "simulation.timestep", "did you mean simulation.time_step?", 0, true},
+      {"SetWithoutValue", valid_scene, {"simulation.time_step"}, "simulation.time_step", "expected KEY.PATH=VALUE", 0, true},
+      {"SetBelowAValue", valid_scene, {"simulation.time_step.x=1"}, "simulation.time_step", "is a value, not a table", 0, true},
+  };
+}
+
+}  // namespace millsim::testing

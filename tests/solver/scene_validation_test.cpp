@@ -1,0 +1,118 @@
+// Scene validation: every kind of bad input gives exactly one issue naming the
+// file, the line, the key path, the value and what is expected; good scenes
+// resolve with every default filled in and read back unchanged.
+
+#include "bad_scene_cases.hpp"
+#include "solver/errors.hpp"
+#include "solver/scene/scene.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+namespace millsim::scene {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path write_scene(const std::string& name, const std::string& text)
+{
+  const fs::path dir = fs::temp_directory_path() / "millsim_scene_tests";
+  fs::create_directories(dir);
+  const fs::path file = dir / (name + ".toml");
+  std::ofstream(file) << text;
+  return file;
+}
+
+class BadScene : public ::testing::TestWithParam<testing::BadSceneCase> {};
+
+TEST_P(BadScene, GivesOneIssueNamingTheKey)
+{
+  const auto& c = GetParam();
+  const fs::path file = write_scene(c.name, c.scene);
+  try {
+    load_scene(file.string(), c.overrides);
+    FAIL() << "the scene was accepted";
+  } catch (const InputError& e) {
+    ASSERT_EQ(e.issues().size(), 1u) << e.what();
+    const InputIssue& issue = e.issues().front();
+    EXPECT_EQ(issue.file, c.from_set ? "--set" : file.string());
+    EXPECT_EQ(issue.key, c.key);
+    if (c.line >= 0) {
+      EXPECT_EQ(issue.line, c.line) << issue.message();
+    }
+    EXPECT_NE(issue.message().find(c.fragment), std::string::npos) << issue.message();
+    EXPECT_EQ(issue.message().find('\n'), std::string::npos) << "message spans several lines";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryKind, BadScene, ::testing::ValuesIn(testing::bad_scene_cases()),
+                         [](const auto& info) { return info.param.name; });
+
+TEST(SceneValidation, ReportsEveryProblemInFileOrder)
+{
+  std::string text = testing::edit("density = 3900.0", "density = -1.0");
+  text.replace(text.find("time_step = 1e-4"), 16, "time_step = -1.0");
+  const fs::path both = write_scene("two_problems", text);
+  try {
+    load_scene(both.string());
+    FAIL() << "the scene was accepted";
+  } catch (const InputError& e) {
+    ASSERT_EQ(e.issues().size(), 2u) << e.what();
+    EXPECT_EQ(e.issues()[0].key, "simulation.time_step");
+    EXPECT_EQ(e.issues()[1].key, "materials.bead.density");
+  }
+}
+
+TEST(SceneValidation, UnreadableFileIsInputError)
+{
+  try {
+    load_scene("/nonexistent/scene.toml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/scene.toml: expected a readable TOML scene file"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SceneValidation, DefaultsAreFilledIn)
+{
+  const Scene scene = load_scene(write_scene("defaults", testing::valid_scene).string());
+  EXPECT_EQ(scene.gravity, (Vector3{0, 0, -9.81}));
+  EXPECT_EQ(scene.output_interval, 0.01);
+  ASSERT_EQ(scene.materials.size(), 1u);
+  EXPECT_EQ(scene.materials[0].poisson_ratio, 0.21);
+  EXPECT_EQ(scene.materials[0].damping_ratio, 0.5);
+  EXPECT_EQ(scene.resolved.values.at("output.interval").file, "default");
+  EXPECT_FALSE(scene.domain.has_value()) << "an optional section absent from the scene stays absent";
+  EXPECT_EQ(scene.step_count(), 100);  // 0.01 s / 1e-4 s, exact in decimal despite binary round-off
+}
+
+TEST(SceneValidation, SetOverridesTakeEffect)
+{
+  const Scene scene = load_scene(write_scene("overrides", testing::valid_scene).string(),
+                                 {"simulation.time_step=2e-4", "particles.material=bead", "output.interval=0.005",
+                                  "simulation.gravity=[0, 0, -1.62]"});
+  EXPECT_EQ(scene.time_step, 2e-4);
+  EXPECT_EQ(scene.output_interval, 0.005);
+  EXPECT_EQ(scene.gravity, (Vector3{0, 0, -1.62}));
+  EXPECT_EQ(scene.resolved.values.at("simulation.time_step").file, "--set");
+}
+
+TEST(SceneValidation, ResolvedSceneReadsBackIdentically)
+{
+  const fs::path demo = fs::path(MILLSIM_SOURCE_DIR) / "scenes" / "demo.toml";
+  const Scene first = load_scene(demo.string(), {"simulation.time_step=3e-5"});
+  const fs::path copy = write_scene("resolved", resolved_scene_toml(first.resolved, "test"));
+  const Scene second = load_scene(copy.string());
+  ASSERT_EQ(first.resolved.values.size(), second.resolved.values.size());
+  for (const auto& [path, entry] : first.resolved.values) {
+    ASSERT_TRUE(second.resolved.has(path)) << path;
+    EXPECT_EQ(entry.value, second.resolved.values.at(path).value) << path;
+    EXPECT_NE(second.resolved.values.at(path).file, "default") << path << " must be written out, not left to the default";
+  }
+  EXPECT_EQ(first.resolved.sections, second.resolved.sections);
+}
+
+}  // namespace
+}  // namespace millsim::scene
