@@ -19,7 +19,7 @@ TEST(BallisticRun, EveryFrameMatchesTheClosedForm)
   ASSERT_EQ(r.exit_code, 0) << r.err;
   io::Hdf5Handle results = io::open_hdf5_file((dir / "results.h5").string());
   const auto times = io::read_real_dataset(results.id(), "time");
-  ASSERT_EQ(times.size(), 26u);
+  ASSERT_EQ(times.size(), 21u);  // t = 0 to 0.2 s every 0.01 s
   const auto x0 = io::read_real_dataset(results.id(), "frames/000000/particles/position");
   // demo.toml: v0 = (0.05, 0, 1) m/s, g = (0, 0, -9.81) m/s².
   const double v0[3] = {0.05, 0.0, 1.0}, g[3] = {0.0, 0.0, -9.81};
@@ -31,7 +31,7 @@ TEST(BallisticRun, EveryFrameMatchesTheClosedForm)
     const double t = times[f];
     for (std::size_t i = 0; i < x.size(); ++i) {
       const int d = static_cast<int>(i % 3);
-      // Round-off only: 2500 steps × a few ulps of 0.1 m ≈ 1e-13 m; 1e-12 m
+      // Round-off only: 2000 steps × a few ulps of 0.1 m ≈ 1e-13 m; 1e-12 m
       // leaves a margin of 10.
       EXPECT_NEAR(x[i], x0[i] + v0[d] * t + 0.5 * g[d] * t * t, 1e-12) << "frame " << f << " value " << i;
     }

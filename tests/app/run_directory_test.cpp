@@ -25,10 +25,10 @@ TEST(RunDirectory, DemoWritesEveryOutput)
 
   const auto summary = nlohmann::json::parse(slurp(dir / "summary.json"));
   EXPECT_EQ(summary["status"], "completed");
-  // demo.toml: 0.25 s at 1e-4 s per step, output every 0.01 s from t = 0.
-  EXPECT_EQ(summary["steps"], 2500);
-  EXPECT_DOUBLE_EQ(summary["simulated_time_s"].get<double>(), 0.25);
-  EXPECT_EQ(summary["outputs"], 26);
+  // demo.toml: 0.2 s at 1e-4 s per step, output every 0.01 s from t = 0.
+  EXPECT_EQ(summary["steps"], 2000);
+  EXPECT_DOUBLE_EQ(summary["simulated_time_s"].get<double>(), 0.2);
+  EXPECT_EQ(summary["outputs"], 21);
   EXPECT_EQ(summary["particles"], 512);
   for (const char* key : {"millsim_version", "execution_space", "threads", "wall_time_s", "phase_times_s"})
     EXPECT_TRUE(summary.contains(key)) << key;
@@ -37,7 +37,7 @@ TEST(RunDirectory, DemoWritesEveryOutput)
 
   const std::string csv = slurp(dir / "timeseries.csv");
   EXPECT_EQ(csv.rfind("time [s],step [-],kinetic_energy [J]", 0), 0u) << "header names columns with units";
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 27) << "header + one row per output";
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 22) << "header + one row per output";
 
   // The resolved scene re-runs: `millsim check` accepts it.
   EXPECT_EQ(run_millsim({"check", (dir / "scene.toml").string()}).exit_code, 0);
