@@ -1,5 +1,7 @@
 # Device code only: Kokkos and <cmath>, nothing from geometry/ or solver/.
 add_library(millsim_kernels STATIC
+  contact_forces.cpp
+  contact_search.cpp
   motion_integration.cpp
   state_diagnostics.cpp
 )

@@ -17,6 +17,7 @@ struct ParticleState {
   View<Real*> radius;                // m
   View<Real*> mass;                  // kg
   View<Real*> inertia;               // kg·m², moment of inertia of a solid sphere, 2/5·m·r²
+  View<Real*> stiffness_factor;      // N/m, s_i: a pair's normal stiffness is s_i·s_j/(s_i + s_j)
   View<int*> material;               // index into the scene's material list
   View<int*> id;                     // stable identifier, survives reordering
 
@@ -30,6 +31,7 @@ struct ParticleState {
         radius("millsim::radius", count),
         mass("millsim::mass", count),
         inertia("millsim::inertia", count),
+        stiffness_factor("millsim::stiffness_factor", count),
         material("millsim::material", count),
         id("millsim::id", count)
   {

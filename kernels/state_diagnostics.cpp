@@ -96,3 +96,22 @@ int first_non_finite_particle(const ParticleState& state)
 }
 
 }  // namespace millsim
+
+namespace millsim {
+
+int first_particle_faster_than(const ParticleState& state, Real speed_limit)
+{
+  const auto velocity = state.velocity;
+  const Real limit2 = speed_limit * speed_limit;
+  int first = 0;
+  Kokkos::parallel_reduce(
+      "millsim::first_particle_faster_than", range(state.size()),
+      KOKKOS_LAMBDA(const int i, int& lowest) {
+        const Real v2 = velocity(i, 0) * velocity(i, 0) + velocity(i, 1) * velocity(i, 1) + velocity(i, 2) * velocity(i, 2);
+        if (v2 > limit2 && i < lowest) lowest = i;
+      },
+      Kokkos::Min<int>(first));
+  return first < static_cast<int>(state.size()) ? first : -1;
+}
+
+}  // namespace millsim

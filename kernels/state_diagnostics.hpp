@@ -20,4 +20,7 @@ ParticleTotals particle_totals(const ParticleState& state, const Vector3& gravit
 // infinite, or -1 when all are finite.
 int first_non_finite_particle(const ParticleState& state);
 
+// Index of the lowest-numbered particle faster than `speed_limit`, or -1.
+int first_particle_faster_than(const ParticleState& state, Real speed_limit);
+
 }  // namespace millsim

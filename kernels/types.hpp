@@ -41,10 +41,12 @@ namespace math {
 #if KOKKOS_VERSION >= 30700
 using Kokkos::fabs;
 using Kokkos::isfinite;
+using Kokkos::log10;
 using Kokkos::sqrt;
 #else
 using Kokkos::Experimental::fabs;
 using Kokkos::Experimental::isfinite;
+using Kokkos::Experimental::log10;
 using Kokkos::Experimental::sqrt;
 #endif
 }  // namespace math

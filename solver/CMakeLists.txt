@@ -3,11 +3,15 @@
 add_library(millsim_solver STATIC
   app/cli.cpp
   build_info.cpp
+  coupling/dem_tables.cpp
   coupling/particle_transfer.cpp
+  dem/dem_model.cpp
+  dem/insertion.cpp
   errors.cpp
   io/atomic_file.cpp
   io/hdf5_file.cpp
   io/results_writer.cpp
+  io/spectrum_output.cpp
   io/timeseries_writer.cpp
   run/phase_timers.cpp
   run/progress_meter.cpp

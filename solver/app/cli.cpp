@@ -2,12 +2,14 @@
 
 #include "kernels/types.hpp"
 #include "solver/build_info.hpp"
+#include "solver/dem/insertion.hpp"
 #include "solver/errors.hpp"
 #include "solver/run/simulation.hpp"
 #include "solver/scene/scene.hpp"
 
 #include <CLI/CLI.hpp>
 
+#include <cstdio>
 #include <filesystem>
 #include <optional>
 
@@ -117,7 +119,18 @@ int run_cli(int argc, const char* const* argv, const CliEnvironment& env)
     }
     const scene::Scene scene = scene::load_scene(scene_file, overrides);
     if (check->parsed()) {
-      env.out << scene::resolved_scene_toml(scene.resolved, millsim_version());
+      // Plan the insertion too: whether the particles fit is part of the scene.
+      std::string report;
+      if (scene.particles) {
+        const dem::InsertionReport r = dem::insert_particles(scene).report;
+        char text[320];
+        std::snprintf(text, sizeof text,
+                      "\n# A run inserts %zu particles (%.6g kg, packing fraction %.4f of particles.region, %zu lattice sites)\n"
+                      "# and steps with a time step of %.6g s.\n",
+                      r.count, r.mass, r.packing_fraction, r.lattice_sites, scene.time_step);
+        report = text;
+      }
+      env.out << scene::resolved_scene_toml(scene.resolved, millsim_version()) << report;
       return exit_success;
     }
     run::RunOptions options;

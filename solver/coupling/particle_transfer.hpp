@@ -17,13 +17,15 @@ struct InitialParticles {
   std::vector<double> radius;                   // m
   std::vector<double> density;                  // kg/m³
   std::vector<int> material;
+  std::vector<double> stiffness_factor;         // N/m (empty: 0, no contacts modelled)
 };
 
 // Allocates the device state and fills it: mass m = ρ·4/3·π·r³ and the
 // solid-sphere inertia I = 2/5·m·r²; ids 0..n−1 in input order.
 ParticleState upload_particles(const InitialParticles& initial);
 
-// Copies the particle fields that the results carry to the host.
+// Copies the particle fields that the results carry to the host, in id
+// order (the device order changes when the contact search reorders).
 io::PointSet particle_snapshot(const ParticleState& state);
 
 // The stable id of the particle at a device index (for error messages).

@@ -112,6 +112,16 @@ void ResultsWriter::write(const ResultsFrame& frame)
   write_xdmf();
 }
 
+void ResultsWriter::set_index_group(const std::string& name, std::vector<Field> fields)
+{
+  for (auto& group : index_groups_)
+    if (group.first == name) {
+      group.second = std::move(fields);
+      return;
+    }
+  index_groups_.emplace_back(name, std::move(fields));
+}
+
 void ResultsWriter::write_index() const
 {
   write_atomically(directory_ / "results.h5", [&](const fs::path& temporary) {
@@ -127,6 +137,10 @@ void ResultsWriter::write_index() const
     }
     write_dataset(h5.id(), "time", times, 1, "s");
     write_dataset(h5.id(), "step", steps, 1, "");
+    for (const auto& [name, fields] : index_groups_) {
+      Hdf5Handle extra = create_group(h5.id(), name);
+      write_fields(extra.id(), fields);
+    }
     Hdf5Handle group = create_group(h5.id(), "frames");
     for (std::size_t i = 0; i < frames_.size(); ++i) {
       const std::string target = frame_file_name(i);

@@ -26,6 +26,9 @@ class ResultsWriter {
 public:
   ResultsWriter(std::filesystem::path run_directory, std::string millsim_version);
   void write(const ResultsFrame& frame);
+  // Datasets of results.h5 itself (not per frame), e.g. /spectrum; written
+  // with the next frame.
+  void set_index_group(const std::string& name, std::vector<Field> fields);
   std::size_t frame_count() const { return frames_.size(); }
 
 private:
@@ -40,6 +43,7 @@ private:
   std::filesystem::path directory_;
   std::string version_;
   std::vector<WrittenFrame> frames_;
+  std::vector<std::pair<std::string, std::vector<Field>>> index_groups_;
 };
 
 // Name of the frame file of output number `index`, relative to the run directory.

@@ -6,15 +6,18 @@
 #include "progress_meter.hpp"
 #include "solver/build_info.hpp"
 #include "solver/coupling/particle_transfer.hpp"
+#include "solver/dem/dem_model.hpp"
 #include "solver/errors.hpp"
 #include "solver/io/atomic_file.hpp"
 #include "solver/io/results_writer.hpp"
+#include "solver/io/spectrum_output.hpp"
 #include "solver/io/timeseries_writer.hpp"
 #include "world.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <cstdio>
 #include <ctime>
 
 namespace millsim::run {
@@ -28,7 +31,8 @@ namespace {
 void prepare_directory(const fs::path& directory)
 {
   fs::create_directories(directory);
-  for (const char* name : {"summary.json", "timeseries.csv", "results.h5", "results.xdmf", "scene.toml"}) fs::remove(directory / name);
+  for (const char* name : {"summary.json", "timeseries.csv", "spectrum.csv", "results.h5", "results.xdmf", "scene.toml"})
+    fs::remove(directory / name);
   fs::remove_all(directory / "frames");
 }
 
@@ -60,6 +64,11 @@ const std::vector<io::Column> timeseries_columns = {
     {"momentum_y", "kg·m/s"},
     {"momentum_z", "kg·m/s"},
     {"max_speed", "m/s"},
+    {"contacts", "-"},
+    {"coordination_number", "-"},
+    {"wall_contacts", "-"},
+    {"max_overlap_ratio", "-"},
+    {"neighbor_rebuilds", "-"},
 };
 
 class Run {
@@ -80,9 +89,17 @@ public:
   {
     {
       auto timer = timers_.measure("setup");
+      // The world first: insertion can still find the scene unusable (exit 2)
+      // before anything is written.
+      world_ = build_world(scene_);
+      if (scene_.particles) {
+        dem_.emplace(scene_, world_.particles);
+        dem_->update_contact_search(world_.particles, 0, 0.0);
+        dem_->compute_forces(world_.particles, dt_, 0, 0.0);
+        report_insertion();
+      }
       prepare_directory(options_.output_directory);
       io::write_text_atomically(options_.output_directory / "scene.toml", scene::resolved_scene_toml(scene_.resolved, millsim_version()));
-      world_ = build_world(scene_);
       results_.emplace(options_.output_directory, millsim_version());
       timeseries_.emplace(options_.output_directory / "timeseries.csv", timeseries_columns);
     }
@@ -91,7 +108,7 @@ public:
     try {
       write_output(0);
       for (long long step = 1; step <= total_steps_; ++step) {
-        advance();
+        advance(step);
         const bool output = step % steps_per_output_ == 0 || step == total_steps_;
         if (output || step % scene_.check_interval == 0) check_state(step);
         if (output) write_output(step);
@@ -109,14 +126,36 @@ public:
   }
 
 private:
-  // Velocity Verlet: kick, drift, forces at the new positions, kick. Until the
-  // contact model lands the only force is gravity, applied in the kicks.
-  void advance()
+  void report_insertion()
   {
+    if (!options_.show_progress) return;
+    const auto& r = world_.insertion;
+    char line[256];
+    std::snprintf(line, sizeof line, "millsim: inserted %zu particles, %.6g kg, packing fraction %.4f of the region (%zu lattice sites); time step %.4g s\n",
+                  r.count, r.mass, r.packing_fraction, r.lattice_sites, dt_);
+    log_ << line;
+  }
+
+  // Velocity Verlet: kick, drift, forces at the new positions, kick. Gravity
+  // is applied in the kicks; contact forces come from the DEM.
+  void advance(long long step)
+  {
+    {
+      auto timer = timers_.measure("integrate");
+      half_kick(world_.particles, scene_.gravity, dt_);
+      drift(world_.particles, dt_);
+    }
+    if (dem_) {
+      {
+        auto timer = timers_.measure("contact search");
+        dem_->update_contact_search(world_.particles, step, step * dt_);
+      }
+      auto timer = timers_.measure("contact forces");
+      dem_->compute_forces(world_.particles, dt_, step, step * dt_);
+    } else {
+      clear_forces(world_.particles);
+    }
     auto timer = timers_.measure("integrate");
-    half_kick(world_.particles, scene_.gravity, dt_);
-    drift(world_.particles, dt_);
-    clear_forces(world_.particles);
     half_kick(world_.particles, scene_.gravity, dt_);
   }
 
@@ -127,6 +166,11 @@ private:
     if (bad >= 0)
       throw SimulationError(step, step * dt_, "particle " + std::to_string(coupling::particle_id_at(world_.particles, bad)),
                             "non-finite position or velocity (NaN or infinity): the state is lost");
+    const int fast = first_particle_faster_than(world_.particles, scene_.max_speed);
+    if (fast >= 0)
+      throw SimulationError(step, step * dt_, "particle " + std::to_string(coupling::particle_id_at(world_.particles, fast)),
+                            "runaway kinetic energy: faster than simulation.max_speed = " + scene::format_value(scene_.max_speed) +
+                                " m/s; the integration is unstable (time step too large for the contact stiffness?)");
   }
 
   void write_output(long long step)
@@ -143,10 +187,27 @@ private:
     frame.step = step;
     frame.point_sets.push_back(coupling::particle_snapshot(world_.particles));
     for (const auto& wall : world_.walls) frame.meshes.push_back(mesh_snapshot(wall));
+    ContactSummary pairs, walls;
+    long long rebuilds = 0;
+    if (dem_) {
+      pairs = dem_->last_particle_contacts();
+      walls = dem_->last_wall_contacts();
+      rebuilds = dem_->rebuild_count();
+      const io::SpectrumTable spectrum =
+          io::spectrum_table(scene_.spectrum.lowest_energy, scene_.spectrum.bins_per_decade, dem_->collision_counts(), t);
+      io::write_spectrum_csv(options_.output_directory / "spectrum.csv", spectrum);
+      results_->set_index_group("spectrum", io::spectrum_fields(spectrum));
+      total_collisions_ = 0;
+      for (double c : spectrum.collisions) total_collisions_ += static_cast<long long>(c);
+    }
     results_->write(frame);
     const double total = totals.translational_kinetic_energy + totals.rotational_kinetic_energy + totals.potential_energy;
+    const double n = static_cast<double>(std::max<std::size_t>(1, world_.particles.size()));
+    const double contacts = 0.5 * static_cast<double>(pairs.touching_slots);
     timeseries_->add_row({t, static_cast<double>(step), totals.translational_kinetic_energy, totals.rotational_kinetic_energy,
-                          totals.potential_energy, total, totals.momentum[0], totals.momentum[1], totals.momentum[2], totals.max_speed});
+                          totals.potential_energy, total, totals.momentum[0], totals.momentum[1], totals.momentum[2], totals.max_speed, contacts,
+                          2 * contacts / n, static_cast<double>(walls.wall_contacts), std::max(pairs.max_overlap_ratio, walls.max_overlap_ratio),
+                          static_cast<double>(rebuilds)});
     last_output_step_ = step;
     write_summary("running", nullptr);
   }
@@ -165,12 +226,21 @@ private:
     s["scene_file"] = scene_.resolved.file;
     s["started_at"] = started_at_;
     s["particles"] = world_.particles.size();
+    if (scene_.particles) {
+      s["inserted_mass_kg"] = world_.insertion.mass;
+      s["packing_fraction"] = world_.insertion.packing_fraction;
+    }
     s["time_step_s"] = dt_;
     s["steps"] = status == "completed" ? total_steps_ : last_output_step_;
     s["simulated_time_s"] = (status == "completed" ? total_steps_ : last_output_step_) * dt_;
     s["end_time_s"] = scene_.end_time;
     s["outputs"] = results_ ? results_->frame_count() : 0;
     s["wall_time_s"] = wall_time();
+    if (dem_) {
+      s["neighbor_rebuilds"] = dem_->rebuild_count();
+      s["collisions"] = total_collisions_;
+      s["particle_steps_per_second"] = wall_time() > 0 ? world_.particles.size() * static_cast<double>(s["steps"].get<long long>()) / wall_time() : 0.0;
+    }
     nlohmann::ordered_json phases = nlohmann::ordered_json::object();
     for (const auto& [name, seconds] : timers_.phases()) phases[name] = seconds;
     s["phase_times_s"] = phases;
@@ -193,6 +263,8 @@ private:
   const std::chrono::steady_clock::time_point started_;
   const std::string started_at_;
   World world_;
+  std::optional<dem::DemModel> dem_;
+  long long total_collisions_ = 0;
   PhaseTimers timers_;
   std::optional<io::ResultsWriter> results_;
   std::optional<io::TimeseriesWriter> timeseries_;

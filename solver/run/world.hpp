@@ -4,6 +4,7 @@
 
 #include "geometry/triangle_mesh.hpp"
 #include "kernels/particle_state.hpp"
+#include "solver/dem/insertion.hpp"
 #include "solver/scene/scene.hpp"
 
 #include <vector>
@@ -12,7 +13,8 @@ namespace millsim::run {
 
 struct World {
   ParticleState particles;
-  std::vector<geometry::TriangleMesh> walls;
+  dem::InsertionReport insertion;
+  std::vector<geometry::TriangleMesh> walls;  // for output
 };
 
 World build_world(const scene::Scene& scene);

@@ -5,6 +5,7 @@
 #include "scene_validation.hpp"
 #include "solver/errors.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace millsim::scene {
@@ -23,6 +24,26 @@ std::vector<std::string> ResolvedScene::table_names(const std::string& section) 
   return names;
 }
 
+double Region::volume() const
+{
+  if (cylinder) return M_PI * (outer_radius * outer_radius - inner_radius * inner_radius) * height;
+  return (box.upper[0] - box.lower[0]) * (box.upper[1] - box.lower[1]) * (box.upper[2] - box.lower[2]);
+}
+
+double ParticleBlock::smallest_diameter() const
+{
+  double d = sizes.front().diameter_min;
+  for (const auto& c : sizes) d = std::min(d, c.diameter_min);
+  return d;
+}
+
+double ParticleBlock::largest_diameter() const
+{
+  double d = sizes.front().diameter_max;
+  for (const auto& c : sizes) d = std::max(d, c.diameter_max);
+  return d;
+}
+
 long long Scene::step_count() const
 {
   // The relative slack keeps end_time = n·time_step (in decimal) at n steps
@@ -35,18 +56,32 @@ long long Scene::steps_per_output() const
   return std::max(1LL, static_cast<long long>(std::llround(output_interval / time_step)));
 }
 
-long long lattice_capacity(const Box& region, double radius)
+double Scene::stiffness_factor(int material, double radius) const
 {
-  long long capacity = 1;
-  for (int d = 0; d < 3; ++d) {
-    const double span = region.upper[d] - region.lower[d];
-    // 1e-9 relative slack: a box exactly n diameters wide holds n spheres.
-    capacity *= std::max(0LL, static_cast<long long>(std::floor(span / (2 * radius) * (1 + 1e-9))));
-  }
-  return capacity;
+  if (contact.normal_stiffness) return 2 * *contact.normal_stiffness;
+  const Material& m = materials[material];
+  const double bulk_modulus = m.youngs_modulus / (3 * (1 - 2 * m.poisson_ratio));
+  return contact.stiffness_scale * bulk_modulus * radius;
+}
+
+double Scene::smallest_mass_stiffness_time() const
+{
+  // m/s ∝ d³/d (or d³ for a given stiffness) grows with d: the smallest
+  // diameter gives the smallest √(m/s).
+  const double r = 0.5 * particles->smallest_diameter();
+  const double m = materials[particles->material].density * 4.0 / 3.0 * M_PI * r * r * r;
+  return std::sqrt(m / stiffness_factor(particles->material, r));
 }
 
 namespace {
+
+Vector3 unit(const Vector3& v)
+{
+  const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  return {v[0] / n, v[1] / n, v[2] / n};
+}
+
+bool is_zero(const Vector3& v) { return v[0] == 0 && v[1] == 0 && v[2] == 0; }
 
 class SceneBuilder {
 public:
@@ -56,36 +91,55 @@ public:
   {
     const ResolvedScene& r = scene_.resolved;
     scene_.end_time = r.real("simulation.end_time");
-    scene_.time_step = r.real("simulation.time_step");
     scene_.gravity = r.vector3("simulation.gravity");
     scene_.seed = r.integer("simulation.seed");
     scene_.check_interval = r.integer("simulation.check_interval");
+    scene_.max_speed = r.real("simulation.max_speed");
     scene_.output_interval = r.real("output.interval");
     scene_.progress_interval = r.real("output.progress_interval");
-
-    if (scene_.time_step > scene_.end_time)
-      fail("simulation.time_step", "expected at most simulation.end_time (" + format_value(scene_.end_time) + " s)");
-    else if (scene_.output_interval < scene_.time_step)
-      fail("output.interval", "expected at least simulation.time_step (" + format_value(scene_.time_step) + " s)");
-    // 1e12 steps would take years; a value that large is a unit mistake.
-    if (scene_.end_time / scene_.time_step > 1e12)
-      fail("simulation.time_step", "expected end_time / time_step below 1e12 steps (check the units: seconds)");
-
-    if (r.sections.count("domain")) {
-      const Box box{r.vector3("domain.lower"), r.vector3("domain.upper")};
-      if (box.upper[0] > box.lower[0] && box.upper[1] > box.lower[1] && box.upper[2] > box.lower[2])
-        scene_.domain = box;
-      else
-        fail("domain.upper", "expected every component above domain.lower " + format_value(box.lower));
-    }
+    scene_.contact = {r.real("contact.stiffness_scale"),
+                      r.has("contact.normal_stiffness") ? std::optional<double>(r.real("contact.normal_stiffness")) : std::nullopt,
+                      r.real("contact.tangential_stiffness_ratio"),
+                      r.real("contact.tangential_damping_ratio"),
+                      r.real("contact.skin_ratio"),
+                      r.real("contact.max_overlap_ratio")};
+    scene_.spectrum = {r.real("spectrum.lowest_energy"), r.real("spectrum.bins_per_decade"),
+                       static_cast<int>(r.integer("spectrum.decades"))};
 
     for (const auto& name : r.table_names("materials")) {
       const std::string p = "materials." + name + ".";
       scene_.materials.push_back({name, r.real(p + "density"), r.real(p + "youngs_modulus"), r.real(p + "poisson_ratio"),
                                   r.real(p + "sliding_friction"), r.real(p + "rolling_friction"), r.real(p + "damping_ratio")});
     }
+    build_pairs();
 
+    if (r.sections.count("domain")) {
+      const Box box{r.vector3("domain.lower"), r.vector3("domain.upper")};
+      const bool finite_size = std::isfinite(box.upper[0] - box.lower[0]) && std::isfinite(box.upper[1] - box.lower[1]) &&
+                               std::isfinite(box.upper[2] - box.lower[2]);
+      if (!(box.upper[0] > box.lower[0] && box.upper[1] > box.lower[1] && box.upper[2] > box.lower[2]))
+        fail("domain.upper", "expected every component above domain.lower " + format_value(box.lower));
+      else if (!finite_size)
+        fail("domain.upper", "expected a box of finite size (upper − lower overflows)");
+      else
+        scene_.domain = box;
+      if (r.has("domain.wall_material")) scene_.domain_wall_material = material_index("domain.wall_material");
+    }
+    for (const auto& name : r.table_names("plane_walls")) {
+      const std::string p = "plane_walls." + name + ".";
+      const Vector3 normal = r.vector3(p + "normal");
+      if (is_zero(normal)) fail(p + "normal", "expected a non-zero vector");
+      scene_.plane_walls.push_back({name, r.vector3(p + "point"), is_zero(normal) ? normal : unit(normal), material_index(p + "material")});
+    }
+    for (const auto& name : r.table_names("cylinder_walls")) {
+      const std::string p = "cylinder_walls." + name + ".";
+      const Vector3 axis = r.vector3(p + "axis");
+      if (is_zero(axis)) fail(p + "axis", "expected a non-zero vector");
+      scene_.cylinder_walls.push_back({name, r.vector3(p + "point"), is_zero(axis) ? axis : unit(axis), r.real(p + "radius"),
+                                       std::get<bool>(r.values.at(p + "media_inside").value), material_index(p + "material")});
+    }
     if (r.sections.count("particles")) build_particles();
+    build_time_step();
     if (!issues_.empty()) throw InputError(issues_);
     return std::move(scene_);
   }
@@ -93,46 +147,221 @@ public:
 private:
   void fail(const std::string& path, std::string problem)
   {
-    const auto& entry = scene_.resolved.values.at(path);
-    const std::string file = entry.file == "default" ? scene_.resolved.file : entry.file;
-    issues_.push_back({file, entry.line, path, format_value(entry.value), std::move(problem)});
+    const auto it = scene_.resolved.values.find(path);
+    if (it == scene_.resolved.values.end()) {
+      issues_.push_back({scene_.resolved.file, 0, path, "", std::move(problem)});
+      return;
+    }
+    const std::string file = it->second.file == "default" ? scene_.resolved.file : it->second.file;
+    issues_.push_back({file, it->second.line, path, format_value(it->second.value), std::move(problem)});
+  }
+
+  std::string material_list() const
+  {
+    std::string known;
+    for (const auto& m : scene_.materials) known += (known.empty() ? "" : ", ") + m.name;
+    return known;
+  }
+
+  int find_material(const std::string& name) const
+  {
+    for (std::size_t i = 0; i < scene_.materials.size(); ++i)
+      if (scene_.materials[i].name == name) return static_cast<int>(i);
+    return -1;
+  }
+
+  int material_index(const std::string& path)
+  {
+    const int index = find_material(scene_.resolved.text(path));
+    if (index < 0) fail(path, material_problem());
+    return std::max(index, 0);
+  }
+
+  std::string material_problem() const
+  {
+    const std::string known = material_list();
+    return known.empty() ? "expected the name of a [materials.NAME] table, and the scene has none"
+                         : "expected the name of a [materials.NAME] table: " + known;
+  }
+
+  // Pair defaults: the mean of the two materials' values; [pairs.*] override.
+  void build_pairs()
+  {
+    const ResolvedScene& r = scene_.resolved;
+    const auto& m = scene_.materials;
+    scene_.pairs.assign(m.size(), std::vector<PairProperties>(m.size()));
+    for (std::size_t a = 0; a < m.size(); ++a)
+      for (std::size_t b = 0; b < m.size(); ++b)
+        scene_.pairs[a][b] = {0.5 * (m[a].sliding_friction + m[b].sliding_friction), 0.5 * (m[a].rolling_friction + m[b].rolling_friction),
+                              0.5 * (m[a].damping_ratio + m[b].damping_ratio)};
+    std::set<std::pair<int, int>> seen;
+    for (const auto& name : r.table_names("pairs")) {
+      const std::string p = "pairs." + name + ".";
+      const NamePair names = std::get<NamePair>(r.values.at(p + "materials").value);
+      const int a = find_material(names[0]), b = find_material(names[1]);
+      if (a < 0 || b < 0) {
+        fail(p + "materials", material_problem());
+        continue;
+      }
+      if (!seen.insert({std::min(a, b), std::max(a, b)}).second) {
+        fail(p + "materials", "expected a pair no other [pairs.NAME] table names");
+        continue;
+      }
+      PairProperties& pair = scene_.pairs[a][b];
+      if (r.has(p + "sliding_friction")) pair.sliding_friction = r.real(p + "sliding_friction");
+      if (r.has(p + "rolling_friction")) pair.rolling_friction = r.real(p + "rolling_friction");
+      if (r.has(p + "damping_ratio")) pair.damping_ratio = r.real(p + "damping_ratio");
+      scene_.pairs[b][a] = pair;
+    }
+  }
+
+  void only_for(const std::string& path, const std::string& condition)
+  {
+    if (scene_.resolved.has(path)) fail(path, "expected only " + condition);
+  }
+
+  void require(const std::string& path, const std::string& condition)
+  {
+    if (!scene_.resolved.has(path)) issues_.push_back({scene_.resolved.file, 0, path, "", "expected " + condition});
   }
 
   void build_particles()
   {
     const ResolvedScene& r = scene_.resolved;
     ParticleBlock block{};
-    const std::string& material = r.text("particles.material");
-    block.material = -1;
-    std::string known;
-    for (std::size_t i = 0; i < scene_.materials.size(); ++i) {
-      if (scene_.materials[i].name == material) block.material = static_cast<int>(i);
-      known += (known.empty() ? "" : ", ") + scene_.materials[i].name;
+    block.material = material_index("particles.material");
+    if (r.has("particles.count") == r.has("particles.mass")) {
+      fail(r.has("particles.count") ? "particles.mass" : "particles.count", "expected exactly one of particles.count and particles.mass");
+    } else if (r.has("particles.count")) {
+      block.count = r.integer("particles.count");
+    } else {
+      block.mass = r.real("particles.mass");
     }
-    if (block.material < 0)
-      fail("particles.material", known.empty() ? "expected the name of a [materials.NAME] table, and the scene has none"
-                                               : "expected the name of a [materials.NAME] table: " + known);
-    block.count = r.integer("particles.count");
-    block.radius = r.real("particles.radius");
     block.initial_velocity = r.vector3("particles.initial_velocity");
-    block.region = {r.vector3("particles.region.lower"), r.vector3("particles.region.upper")};
-    const long long capacity = lattice_capacity(block.region, block.radius);
-    if (block.count > capacity)
-      fail("particles.count", "expected at most " + std::to_string(capacity) + ": that many spheres of radius " +
-                                  format_value(block.radius) + " m fit on the lattice in particles.region");
-    if (scene_.domain) {
-      for (int d = 0; d < 3; ++d) {
-        if (block.region.lower[d] < scene_.domain->lower[d]) {
-          fail("particles.region.lower", "expected inside the domain, whose lower corner is " + format_value(scene_.domain->lower));
-          break;
-        }
-        if (block.region.upper[d] > scene_.domain->upper[d]) {
-          fail("particles.region.upper", "expected inside the domain, whose upper corner is " + format_value(scene_.domain->upper));
+
+    Region& region = block.region;
+    region.cylinder = r.text("particles.region.shape") == "cylinder";
+    if (region.cylinder) {
+      for (const char* key : {"lower", "upper"}) only_for(std::string("particles.region.") + key, "for shape = \"box\"");
+      for (const char* key : {"base_center", "height", "outer_radius"})
+        require(std::string("particles.region.") + key, "a value for shape = \"cylinder\"");
+      if (r.has("particles.region.base_center")) region.base_center = r.vector3("particles.region.base_center");
+      if (r.has("particles.region.height")) region.height = r.real("particles.region.height");
+      if (r.has("particles.region.outer_radius")) region.outer_radius = r.real("particles.region.outer_radius");
+      region.inner_radius = r.has("particles.region.inner_radius") ? r.real("particles.region.inner_radius") : 0.0;
+      if (region.outer_radius > 0 && region.inner_radius >= region.outer_radius)
+        fail("particles.region.inner_radius", "expected less than particles.region.outer_radius");
+    } else {
+      for (const char* key : {"base_center", "height", "outer_radius", "inner_radius"})
+        only_for(std::string("particles.region.") + key, "for shape = \"cylinder\"");
+      for (const char* key : {"lower", "upper"}) require(std::string("particles.region.") + key, "a value for shape = \"box\"");
+      if (r.has("particles.region.lower") && r.has("particles.region.upper")) {
+        region.box = {r.vector3("particles.region.lower"), r.vector3("particles.region.upper")};
+        if (!(region.box.upper[0] > region.box.lower[0] && region.box.upper[1] > region.box.lower[1] && region.box.upper[2] > region.box.lower[2]))
+          fail("particles.region.upper", "expected every component above particles.region.lower " + format_value(region.box.lower));
+      }
+    }
+
+    double fractions = 0;
+    for (const auto& name : r.table_names("particles.sizes")) {
+      const std::string p = "particles.sizes." + name + ".";
+      SizeComponent c{};
+      c.name = name;
+      c.gaussian = r.text(p + "distribution") == "gaussian";
+      c.diameter_min = r.real(p + "diameter_min");
+      c.diameter_max = r.real(p + "diameter_max");
+      if (c.diameter_max < c.diameter_min) fail(p + "diameter_max", "expected at least " + p + "diameter_min");
+      if (c.gaussian) {
+        c.mean_diameter = r.has(p + "mean_diameter") ? r.real(p + "mean_diameter") : 0.5 * (c.diameter_min + c.diameter_max);
+        c.std_diameter = r.has(p + "std_diameter") ? r.real(p + "std_diameter") : (c.diameter_max - c.diameter_min) / 6;
+      } else {
+        only_for(p + "mean_diameter", "for distribution = \"gaussian\"");
+        only_for(p + "std_diameter", "for distribution = \"gaussian\"");
+      }
+      c.mass_fraction = r.real(p + "mass_fraction");
+      fractions += c.mass_fraction;
+      block.sizes.push_back(c);
+    }
+    if (block.sizes.empty()) {
+      issues_.push_back({r.file, 0, "particles.sizes", "", "expected at least one table [particles.sizes.NAME]"});
+      return;
+    }
+    // 1e-9: fractions written with a few decimals add up to 1 to round-off.
+    if (std::abs(fractions - 1) > 1e-9) {
+      const std::string first = "particles.sizes." + block.sizes.front().name + ".mass_fraction";
+      fail(first, "expected the mass fractions of particles.sizes to add up to 1, not " + format_value(fractions));
+    }
+
+    if (!scene_.domain) {
+      if (!r.sections.count("domain")) issues_.push_back({r.file, 0, "domain", "", "expected a table [domain]: a scene with particles needs one"});
+    } else {
+      const Box& d = *scene_.domain;
+      const double margin = 0;
+      Vector3 lo, hi;
+      if (region.cylinder) {
+        lo = {region.base_center[0] - region.outer_radius, region.base_center[1] - region.outer_radius, region.base_center[2]};
+        hi = {region.base_center[0] + region.outer_radius, region.base_center[1] + region.outer_radius, region.base_center[2] + region.height};
+      } else {
+        lo = region.box.lower;
+        hi = region.box.upper;
+      }
+      for (int k = 0; k < 3; ++k) {
+        if (lo[k] < d.lower[k] - margin || hi[k] > d.upper[k] + margin) {
+          fail(region.cylinder ? "particles.region.base_center" : "particles.region.upper",
+               "expected the region inside the domain [" + format_value(d.lower) + ", " + format_value(d.upper) + "]");
           break;
         }
       }
     }
     scene_.particles = block;
+  }
+
+  // Time step given, or c_t·min √(m/k) (paper Sec. 3.1, k = s/2). A given step
+  // above the stability limit of one undamped-to-damped linear contact,
+  // Δt < (2/ω)(√(1 + ζ²) − ζ) with ω² ≤ max s/m over every pair and wall
+  // (a pair's k/m* is a weighted mean of its two particles' s/m), is refused.
+  void build_time_step()
+  {
+    const ResolvedScene& r = scene_.resolved;
+    const bool given = r.has("simulation.time_step"), factor = r.has("simulation.time_step_factor");
+    if (given && factor) {
+      fail("simulation.time_step_factor", "expected either simulation.time_step or simulation.time_step_factor, not both");
+      return;
+    }
+    const bool can_derive = scene_.particles && issues_.empty();
+    if (!given && !factor) {
+      issues_.push_back({r.file, 0, "simulation.time_step", "",
+                         scene_.particles ? "expected simulation.time_step or simulation.time_step_factor"
+                                          : "expected a finite number > 0 (s); time_step_factor needs particles"});
+      return;
+    }
+    if (factor) {
+      if (!scene_.particles) {
+        fail("simulation.time_step_factor", "expected simulation.time_step instead: there are no particles to derive it from");
+        return;
+      }
+      if (!can_derive) return;
+      scene_.time_step = r.real("simulation.time_step_factor") * std::sqrt(2.0) * scene_.smallest_mass_stiffness_time();
+    } else {
+      scene_.time_step = r.real("simulation.time_step");
+      if (can_derive && !std::get<bool>(r.values.at("simulation.force_time_step").value)) {
+        double zeta = 0;
+        for (const auto& row : scene_.pairs)
+          for (const auto& p : row) zeta = std::max(zeta, p.damping_ratio);
+        const double limit = 2 * scene_.smallest_mass_stiffness_time() * (std::sqrt(1 + zeta * zeta) - zeta);
+        if (scene_.time_step > limit)
+          fail("simulation.time_step", "expected at most " + format_value(limit) +
+                                           " s, the stability limit of the stiffest contact; set simulation.force_time_step = true to run anyway");
+      }
+    }
+    const std::string step_key = given ? "simulation.time_step" : "simulation.time_step_factor";
+    if (scene_.time_step > scene_.end_time)
+      fail(step_key, "expected a time step of at most simulation.end_time (" + format_value(scene_.end_time) + " s)");
+    else if (scene_.output_interval < scene_.time_step)
+      fail("output.interval", "expected at least the time step (" + format_value(scene_.time_step) + " s)");
+    // 1e12 steps would take years; a value that large is a unit mistake.
+    else if (scene_.end_time / scene_.time_step > 1e12)
+      fail(step_key, "expected end_time / time_step below 1e12 steps (check the units: seconds)");
   }
 
   Scene scene_{};

@@ -47,33 +47,104 @@ struct Material {
   double damping_ratio;     // fraction of critical damping
 };
 
+// Friction and damping of one pair of materials (symmetric table).
+struct PairProperties {
+  double sliding_friction;
+  double rolling_friction;
+  double damping_ratio;
+};
+
+struct PlaneWall {
+  std::string name;
+  Vector3 point;   // m
+  Vector3 normal;  // unit, towards the particles
+  int material;
+};
+
+struct CylinderWall {
+  std::string name;
+  Vector3 point;  // m, on the axis
+  Vector3 axis;   // unit
+  double radius;  // m
+  bool media_inside;
+  int material;
+};
+
+struct SizeComponent {
+  std::string name;
+  bool gaussian;         // else uniform
+  double diameter_min;   // m
+  double diameter_max;   // m
+  double mean_diameter;  // m (Gaussian)
+  double std_diameter;   // m (Gaussian)
+  double mass_fraction;
+};
+
+struct Region {
+  bool cylinder = false;
+  Box box{};                // shape = box
+  Vector3 base_center{};    // shape = cylinder, vertical axis
+  double height = 0;
+  double inner_radius = 0;
+  double outer_radius = 0;
+  double volume() const;    // m³
+};
+
 struct ParticleBlock {
-  int material;                // index into Scene::materials
-  std::int64_t count;
-  double radius;               // m
+  int material;
+  std::optional<std::int64_t> count;
+  std::optional<double> mass;  // kg
   Vector3 initial_velocity;    // m/s
-  Box region;
+  Region region;
+  std::vector<SizeComponent> sizes;
+  double smallest_diameter() const;
+  double largest_diameter() const;
+};
+
+struct ContactSettings {
+  double stiffness_scale;
+  std::optional<double> normal_stiffness;  // N/m
+  double tangential_stiffness_ratio;
+  double tangential_damping_ratio;
+  double skin_ratio;
+  double max_overlap_ratio;
+};
+
+struct SpectrumSettings {
+  double lowest_energy;  // J
+  double bins_per_decade;
+  int decades;
 };
 
 struct Scene {
   ResolvedScene resolved;
   double end_time;             // s
-  double time_step;            // s
+  double time_step;            // s, given or from time_step_factor
   Vector3 gravity;             // m/s²
   std::int64_t seed;
   std::int64_t check_interval;  // steps
+  double max_speed;            // m/s
   double output_interval;      // s
   double progress_interval;    // s (wall clock)
   std::optional<Box> domain;
+  std::optional<int> domain_wall_material;
+  ContactSettings contact;
+  SpectrumSettings spectrum;
   std::vector<Material> materials;
+  std::vector<std::vector<PairProperties>> pairs;  // [material][material]
+  std::vector<PlaneWall> plane_walls;
+  std::vector<CylinderWall> cylinder_walls;
   std::optional<ParticleBlock> particles;
 
   long long step_count() const;          // steps to reach end_time
   long long steps_per_output() const;    // output every this many steps
+  // Stiffness factor s = κ·K·r of a sphere of the material (or 2·k_n when the
+  // stiffness is given directly), N/m.
+  double stiffness_factor(int material, double radius) const;
+  // Bounds on the contact time scale over every sphere the size
+  // distribution allows: min √(m/s), s.
+  double smallest_mass_stiffness_time() const;
 };
-
-// Number of spheres of the given radius that the lattice fits in a box.
-long long lattice_capacity(const Box& region, double radius);
 
 // Parse, apply the --set overrides ("key.path=value"), validate and type the
 // scene. Throws InputError listing every problem found, one line each.

@@ -16,31 +16,56 @@ Bounds closed(double lo, double hi) { return {lo, hi, true, true}; }
 
 KeySpec real(std::string path, std::string unit, double fallback, Bounds bounds, std::string description)
 {
-  return {std::move(path), ValueKind::Real, std::move(unit), false, fallback, bounds, {}, std::move(description)};
+  return {std::move(path), ValueKind::Real, std::move(unit), false, true, fallback, bounds, {}, std::move(description)};
+}
+KeySpec optional_real(std::string path, std::string unit, Bounds bounds, std::string description)
+{
+  return {std::move(path), ValueKind::Real, std::move(unit), false, false, 0.0, bounds, {}, std::move(description)};
 }
 KeySpec required_real(std::string path, std::string unit, Bounds bounds, std::string description)
 {
-  return {std::move(path), ValueKind::Real, std::move(unit), true, 0.0, bounds, {}, std::move(description)};
+  return {std::move(path), ValueKind::Real, std::move(unit), true, false, 0.0, bounds, {}, std::move(description)};
 }
 KeySpec integer(std::string path, std::string unit, std::int64_t fallback, Bounds bounds, std::string description)
 {
-  return {std::move(path), ValueKind::Integer, std::move(unit), false, fallback, bounds, {}, std::move(description)};
+  return {std::move(path), ValueKind::Integer, std::move(unit), false, true, fallback, bounds, {}, std::move(description)};
 }
-KeySpec required_integer(std::string path, std::string unit, Bounds bounds, std::string description)
+KeySpec optional_integer(std::string path, std::string unit, Bounds bounds, std::string description)
 {
-  return {std::move(path), ValueKind::Integer, std::move(unit), true, std::int64_t{0}, bounds, {}, std::move(description)};
+  return {std::move(path), ValueKind::Integer, std::move(unit), false, false, std::int64_t{0}, bounds, {}, std::move(description)};
 }
 KeySpec vector3(std::string path, std::string unit, Vector3 fallback, std::string description)
 {
-  return {std::move(path), ValueKind::Vector3, std::move(unit), false, fallback, {}, {}, std::move(description)};
+  return {std::move(path), ValueKind::Vector3, std::move(unit), false, true, fallback, {}, {}, std::move(description)};
 }
 KeySpec required_vector3(std::string path, std::string unit, std::string description)
 {
-  return {std::move(path), ValueKind::Vector3, std::move(unit), true, Vector3{0, 0, 0}, {}, {}, std::move(description)};
+  return {std::move(path), ValueKind::Vector3, std::move(unit), true, false, Vector3{0, 0, 0}, {}, {}, std::move(description)};
+}
+KeySpec optional_vector3(std::string path, std::string unit, std::string description)
+{
+  return {std::move(path), ValueKind::Vector3, std::move(unit), false, false, Vector3{0, 0, 0}, {}, {}, std::move(description)};
 }
 KeySpec required_string(std::string path, std::string description)
 {
-  return {std::move(path), ValueKind::String, "-", true, std::string(), {}, {}, std::move(description)};
+  return {std::move(path), ValueKind::String, "-", true, false, std::string(), {}, {}, std::move(description)};
+}
+KeySpec optional_string(std::string path, std::string description)
+{
+  return {std::move(path), ValueKind::String, "-", false, false, std::string(), {}, {}, std::move(description)};
+}
+KeySpec boolean(std::string path, bool fallback, std::string description)
+{
+  return {std::move(path), ValueKind::Boolean, "-", false, true, fallback, {}, {}, std::move(description)};
+}
+KeySpec choice(std::string path, std::vector<std::string> choices, std::string description)
+{
+  const std::string first = choices.front();
+  return {std::move(path), ValueKind::Choice, "-", false, true, first, {}, std::move(choices), std::move(description)};
+}
+KeySpec required_name_pair(std::string path, std::string description)
+{
+  return {std::move(path), ValueKind::NamePair, "-", true, false, NamePair{}, {}, {}, std::move(description)};
 }
 
 }  // namespace
@@ -48,18 +73,43 @@ KeySpec required_string(std::string path, std::string description)
 const std::vector<SectionSpec>& scene_sections()
 {
   static const std::vector<SectionSpec> sections = {
-      {"simulation", Presence::Required, false, "Time integration: how long, how fine, and body forces."},
+      {"simulation", Presence::Required, false, "Time integration: how long, how fine, body forces and failure limits."},
       {"output", Presence::Always, false, "What the run writes into its directory, and how often."},
       {"domain", Presence::Optional, false,
-       "An axis-aligned box that bounds the scene. Written to the results as the triangle mesh `domain` "
-       "(12 triangles, normals inwards) so ParaView shows the extent of the scene."},
+       "An axis-aligned box that bounds the scene (required when the scene has particles). The contact search "
+       "grid covers it, and a particle that leaves it stops the run (exit 3). Written to the results as the "
+       "triangle mesh `domain` (12 triangles, normals inwards)."},
+      {"contact", Presence::Always, false,
+       "The linear spring–dashpot contact law (paper Sec. 3.1) and the contact search. The normal stiffness "
+       "of a contact is the series spring k_n = s_i·s_j/(s_i + s_j) of the two sides' stiffness factors "
+       "s = stiffness_scale·K·r, with K = E/(3(1 − 2ν)) the bulk modulus and r the particle radius (a wall "
+       "side uses the particle's radius); `normal_stiffness` instead gives every contact the same k_n. The "
+       "contact ends when the overlap returns to zero; the normal force is not clipped."},
+      {"spectrum", Presence::Always, false,
+       "Collision energy spectrum (paper Sec. 4.4): the normal energy ½·m*·v_n² of every bead–bead collision "
+       "at impact, counted in log-spaced bins from `lowest_energy` up (Beinert et al. 2015)."},
       {"materials", Presence::Optional, true,
-       "Named materials, one table each: `[materials.NAME]`. Particles refer to a material by NAME."},
+       "Named materials, one table each: `[materials.NAME]`. Particles and walls refer to a material by NAME."},
       {"materials.*", Presence::Optional, false, "One material."},
+      {"pairs", Presence::Optional, true,
+       "Friction and damping for a pair of materials, overriding the default (the mean of the two materials' "
+       "values): `[pairs.NAME]` with `materials = [\"bead\", \"steel\"]`."},
+      {"pairs.*", Presence::Optional, false, "One material pair; keys left out keep the default."},
+      {"plane_walls", Presence::Optional, true, "Infinite planes the particles cannot cross: `[plane_walls.NAME]`."},
+      {"plane_walls.*", Presence::Optional, false, "One plane wall."},
+      {"cylinder_walls", Presence::Optional, true,
+       "Infinite circular cylinders: `[cylinder_walls.NAME]`, the media inside (a casing) or outside (a shaft)."},
+      {"cylinder_walls.*", Presence::Optional, false, "One cylinder wall."},
       {"particles", Presence::Optional, false,
-       "A block of identical spheres placed on a simple cubic lattice (spacing one diameter, no overlap) "
-       "filling `region` from its lower corner, x fastest, then y, then z."},
-      {"particles.region", Presence::Required, false, "The box the lattice fills."},
+       "Spheres inserted at t = 0 without overlap: sites of a face-centred cubic lattice whose spacing is the "
+       "largest diameter (plus 0.1% clearance), filling `region`, are taken in an order shuffled with "
+       "simulation.seed, and each gets a diameter drawn from `sizes`. Give either `count` or `mass`."},
+      {"particles.region", Presence::Required, false, "Where the particles are inserted: a box, or a cylinder or annulus about a vertical (z) axis."},
+      {"particles.sizes", Presence::Required, true,
+       "The size distribution as one or more components, `[particles.sizes.NAME]`, mixed by mass fraction."},
+      {"particles.sizes.*", Presence::Optional, false,
+       "One component: diameters uniform or Gaussian (truncated to [diameter_min, diameter_max]); "
+       "diameter_min = diameter_max gives equal spheres."},
   };
   return sections;
 }
@@ -68,43 +118,90 @@ const std::vector<KeySpec>& scene_keys()
 {
   static const std::vector<KeySpec> keys = {
       required_real("simulation.end_time", "s", positive(), "Simulated time at which the run stops."),
-      required_real("simulation.time_step", "s", positive(),
-                    "Time step of the explicit integrator (velocity Verlet). The run takes "
-                    "ceil(end_time / time_step) steps."),
+      optional_real("simulation.time_step", "s", positive(),
+                    "Time step of the explicit integrator (velocity Verlet). Give this or time_step_factor. A step above "
+                    "the stability limit of the stiffest contact is refused unless force_time_step = true."),
+      optional_real("simulation.time_step_factor", "-", positive(),
+                    "c_t of the paper: time step = c_t·min over particles of √(m/k), k = s/2 the particle's stiffness "
+                    "against an identical partner (paper Sec. 3.1). Give this or time_step."),
+      boolean("simulation.force_time_step", false,
+              "Run with a time_step above the single-contact stability limit anyway (for studies of where the "
+              "integration fails; the run-time detectors still stop a diverging run)."),
       vector3("simulation.gravity", "m/s²", {0, 0, -9.81}, "Gravitational acceleration."),
       integer("simulation.seed", "-", 1, closed(0, 2147483647),
               "Seed of every random choice, so a run at a fixed thread count is reproducible."),
       integer("simulation.check_interval", "steps", 100, closed(1, 1e9),
-              "Steps between scans of the state for numerical failure (NaN or infinite values); a failure "
-              "stops the run with exit 3. The state is also scanned before every output."),
+              "Steps between scans of the state for numerical failure (NaN or infinite values, runaway speed); a "
+              "failure stops the run with exit 3. The state is also scanned before every output."),
+      real("simulation.max_speed", "m/s", 100.0, positive(),
+           "A particle faster than this is taken as a diverging integration (runaway kinetic energy) and stops the "
+           "run with exit 3."),
       real("output.interval", "s", 0.01, positive(),
            "Simulated time between outputs (a frame in results.h5/xdmf and a row in timeseries.csv). The "
-           "first output is at t = 0, the last at the end of the run. Must be at least simulation.time_step."),
+           "first output is at t = 0, the last at the end of the run. Must be at least the time step."),
       real("output.progress_interval", "s", 5.0, positive(),
            "Wall-clock seconds between progress lines when stderr is not a terminal (a terminal gets a "
            "line redrawn several times a second)."),
       required_vector3("domain.lower", "m", "Lower corner of the box."),
       required_vector3("domain.upper", "m", "Upper corner of the box; every component above the lower corner's."),
+      optional_string("domain.wall_material", "When given, the six faces of the box are plane walls of this material."),
+      real("contact.stiffness_scale", "-", 1.0, positive(),
+           "κ in s = κ·K·r (*assumed* 1; LS-DYNA, the paper's code, calls it NormK)."),
+      optional_real("contact.normal_stiffness", "N/m", positive(),
+                    "When given, every contact (particle or wall) has this normal stiffness and E, ν and κ are not used for it."),
+      real("contact.tangential_stiffness_ratio", "-", 2.0 / 7.0, positive(),
+           "k_t / k_n. 2/7 makes the tangential and normal oscillation periods of a sphere equal (also the default "
+           "of LAMMPS)."),
+      real("contact.tangential_damping_ratio", "-", 0.0, closed(0, 1),
+           "Tangential dashpot as a fraction of 2√(k_t·m*) (*assumed* 0: the paper names no tangential damping)."),
+      real("contact.skin_ratio", "-", 0.3, {0, 10, false, true},
+           "Neighbour-list skin as a fraction of the largest particle radius. The list is rebuilt when a particle "
+           "has moved half the skin. Larger: fewer rebuilds, more pairs to check."),
+      real("contact.max_overlap_ratio", "-", 0.1, {0, 1, false, true},
+           "An overlap above this fraction of the smaller radius is taken as a failure (too soft a contact, too "
+           "large a time step, too fast an impact) and stops the run with exit 3."),
+      real("spectrum.lowest_energy", "J", 1e-15, positive(), "Lower edge of the first bin (paper: 1e-15 J)."),
+      real("spectrum.bins_per_decade", "-", 10.0, {0, 1000, false, true}, "Bins per factor of ten in energy."),
+      integer("spectrum.decades", "-", 16, closed(1, 100), "Decades covered; the last bin also collects everything above."),
       required_real("materials.*.density", "kg/m³", positive(), "Solid density (paper Table 3: 3900 for the beads)."),
       real("materials.*.youngs_modulus", "Pa", 3e8, positive(),
-           "Young's modulus for the contact stiffness (paper: 300 MPa, reduced 1000× from the real "
-           "ceramic). Validated now; used once the contact model lands."),
-      real("materials.*.poisson_ratio", "-", 0.21, {0, 0.5, true, false},
-           "Poisson's ratio (paper Table 3: 0.21). Validated now; used once the contact model lands."),
-      real("materials.*.sliding_friction", "-", 0.11, non_negative(),
-           "Coulomb sliding friction coefficient (paper: 0.11 bead–bead). Validated now; used once the "
-           "contact model lands."),
+           "Young's modulus E (paper: 300 MPa, reduced 1000× from the real ceramic to enlarge the time step)."),
+      real("materials.*.poisson_ratio", "-", 0.21, {0, 0.5, true, false}, "Poisson's ratio ν (paper Table 3: 0.21)."),
+      real("materials.*.sliding_friction", "-", 0.11, non_negative(), "Coulomb sliding friction μ_s against the same material (paper: 0.11 bead–bead)."),
       real("materials.*.rolling_friction", "-", 0.01, non_negative(),
-           "Rolling friction coefficient (paper: 0.01). Validated now; used once the contact model lands."),
-      real("materials.*.damping_ratio", "-", 0.5, closed(0, 1),
-           "Normal damping as a fraction of critical damping (paper: 0.5). Validated now; used once the "
-           "contact model lands."),
+           "Rolling friction μ_r against the same material (paper: 0.01): a torque μ_r·R*·F_n against the rolling."),
+      real("materials.*.damping_ratio", "-", 0.5, {0, 1, true, false},
+           "Normal damping as a fraction of critical damping 2√(k_n·m*) (paper: 0.5, read as a fraction of critical)."),
+      required_name_pair("pairs.*.materials", "The two materials, e.g. [\"bead\", \"steel\"]."),
+      optional_real("pairs.*.sliding_friction", "-", non_negative(), "μ_s of the pair (paper: 0.5 bead–steel)."),
+      optional_real("pairs.*.rolling_friction", "-", non_negative(), "μ_r of the pair (paper: 0.01 bead–steel)."),
+      optional_real("pairs.*.damping_ratio", "-", {0, 1, true, false}, "ζ_n of the pair."),
+      required_vector3("plane_walls.*.point", "m", "A point of the plane."),
+      required_vector3("plane_walls.*.normal", "-", "Normal pointing to the side the particles are on (need not be unit length)."),
+      required_string("plane_walls.*.material", "Name of a table in [materials]."),
+      required_vector3("cylinder_walls.*.point", "m", "A point of the axis."),
+      vector3("cylinder_walls.*.axis", "-", {0, 0, 1}, "Direction of the axis (need not be unit length)."),
+      required_real("cylinder_walls.*.radius", "m", positive(), "Radius of the cylinder surface."),
+      boolean("cylinder_walls.*.media_inside", true, "true: the particles are inside (a casing); false: outside (a shaft)."),
+      required_string("cylinder_walls.*.material", "Name of a table in [materials]."),
       required_string("particles.material", "Name of a table in [materials]."),
-      required_integer("particles.count", "-", closed(1, 1e8), "Number of spheres."),
-      required_real("particles.radius", "m", positive(), "Sphere radius."),
+      optional_integer("particles.count", "-", closed(1, 1e8), "Number of spheres. Give this or mass."),
+      optional_real("particles.mass", "kg", positive(), "Total mass of the spheres (paper: 8.93 kg water case). Give this or count."),
       vector3("particles.initial_velocity", "m/s", {0, 0, 0}, "Velocity every sphere starts with."),
-      required_vector3("particles.region.lower", "m", "Lower corner of the lattice box."),
-      required_vector3("particles.region.upper", "m", "Upper corner of the lattice box."),
+      choice("particles.region.shape", {"box", "cylinder"}, "box: lower and upper; cylinder: base_center, height, outer_radius, inner_radius."),
+      optional_vector3("particles.region.lower", "m", "Box: lower corner."),
+      optional_vector3("particles.region.upper", "m", "Box: upper corner."),
+      optional_vector3("particles.region.base_center", "m", "Cylinder: centre of the bottom face; the axis is vertical (z)."),
+      optional_real("particles.region.height", "m", positive(), "Cylinder: height."),
+      optional_real("particles.region.outer_radius", "m", positive(), "Cylinder: outer radius."),
+      optional_real("particles.region.inner_radius", "m", non_negative(), "Cylinder: inner radius, e.g. the shaft's (default 0: a full cylinder)."),
+      choice("particles.sizes.*.distribution", {"uniform", "gaussian"}, "Diameters uniform in [min, max], or Gaussian truncated to it."),
+      required_real("particles.sizes.*.diameter_min", "m", positive(), "Smallest diameter."),
+      required_real("particles.sizes.*.diameter_max", "m", positive(), "Largest diameter (at least diameter_min)."),
+      optional_real("particles.sizes.*.mean_diameter", "m", positive(), "Gaussian only: mean before truncation (default: midpoint of min and max)."),
+      optional_real("particles.sizes.*.std_diameter", "m", positive(),
+                    "Gaussian only: standard deviation before truncation (default: (max − min)/6, *assumed*)."),
+      real("particles.sizes.*.mass_fraction", "-", 1.0, {0, 1, false, true}, "Share of the total mass in this component; the shares must add up to 1."),
   };
   return keys;
 }
@@ -178,6 +275,7 @@ std::string KeySpec::expected() const
     case ValueKind::Boolean: return "expected true or false";
     case ValueKind::String: return "expected a string";
     case ValueKind::Vector3: return "expected an array of 3 finite numbers" + in_unit;
+    case ValueKind::NamePair: return "expected an array of 2 material names";
     case ValueKind::Choice: {
       std::string list;
       for (const auto& c : choices) list += (list.empty() ? "\"" : ", \"") + c + "\"";
@@ -214,6 +312,7 @@ std::string format_value(const SceneValue& value)
     {
       return "[" + (*this)(x[0]) + ", " + (*this)(x[1]) + ", " + (*this)(x[2]) + "]";
     }
+    std::string operator()(const NamePair& x) const { return "[" + (*this)(x[0]) + ", " + (*this)(x[1]) + "]"; }
   };
   return std::visit(Formatter{}, value);
 }

@@ -13,9 +13,10 @@
 namespace millsim::scene {
 
 using Vector3 = std::array<double, 3>;
-using SceneValue = std::variant<double, std::int64_t, bool, std::string, Vector3>;
+using NamePair = std::array<std::string, 2>;
+using SceneValue = std::variant<double, std::int64_t, bool, std::string, Vector3, NamePair>;
 
-enum class ValueKind { Real, Integer, Boolean, String, Vector3, Choice };
+enum class ValueKind { Real, Integer, Boolean, String, Vector3, Choice, NamePair };
 
 struct Bounds {
   double lower = -std::numeric_limits<double>::infinity();
@@ -32,7 +33,8 @@ struct KeySpec {
   ValueKind kind;
   std::string unit;  // SI unit, "-" when dimensionless
   bool required;
-  SceneValue default_value;  // ignored when required
+  bool has_default;          // false: optional, absent unless the scene gives it
+  SceneValue default_value;  // used when !required && has_default
   Bounds bounds;             // Real and Integer only
   std::vector<std::string> choices;  // Choice only
   std::string description;

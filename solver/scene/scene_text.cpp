@@ -58,8 +58,16 @@ std::string kind_name(ValueKind kind)
     case ValueKind::String: return "string";
     case ValueKind::Vector3: return "array of 3 numbers";
     case ValueKind::Choice: return "string (choice)";
+    case ValueKind::NamePair: return "array of 2 strings";
   }
   return "";
+}
+
+std::string choice_list(const KeySpec& key)
+{
+  std::string list;
+  for (const auto& c : key.choices) list += (list.empty() ? "`" : ", `") + c + "`";
+  return list;
 }
 
 std::string presence_text(const SectionSpec& section)
@@ -113,9 +121,12 @@ std::string scene_reference_markdown()
       if (parent_of(key.path) != section.path) continue;
       const std::string allowed = key.kind == ValueKind::Real || key.kind == ValueKind::Integer
                                       ? key.bounds.describe(key.kind == ValueKind::Integer)
-                                      : (key.kind == ValueKind::Vector3 ? "finite" : "any");
+                                      : key.kind == ValueKind::Vector3 ? "finite"
+                                      : key.kind == ValueKind::Choice  ? choice_list(key)
+                                                                       : "any";
       out << "| `" << last_segment(key.path) << "` | " << kind_name(key.kind) << " | " << key.unit << " | "
-          << (key.required ? "required" : "`" + format_value(key.default_value) + "`") << " | " << allowed << " | "
+          << (key.required ? "required" : key.has_default ? "`" + format_value(key.default_value) + "`" : "optional") << " | " << allowed
+          << " | "
           << key.description << " |\n";
     }
   }

@@ -152,6 +152,10 @@ private:
         if (std::find(key.choices.begin(), key.choices.end(), s) == key.choices.end()) return bad();
         return store(s);
       }
+      case ValueKind::NamePair: {
+        if (!v.is_array() || v.as_array().size() != 2 || !v.as_array()[0].is_string() || !v.as_array()[1].is_string()) return bad();
+        return store(NamePair{v.as_array()[0].as_string().str, v.as_array()[1].as_string().str});
+      }
       case ValueKind::Vector3: {
         if (!v.is_array() || v.as_array().size() != 3) return bad();
         Vector3 x{};
@@ -175,7 +179,7 @@ private:
       if (written_.count(path)) continue;  // stored, or already reported as bad
       if (key.required)
         issues_.push_back({file_, 0, path, "", key.expected()});
-      else
+      else if (key.has_default)
         scene_.values[path] = {key.default_value, "default", 0};
     }
     const SectionSpec* here = find_section(schema);

@@ -1,4 +1,5 @@
-// The whole path against a closed form: the demo's beads fly ballistically,
+// The whole path against a closed form: tests/scenes/ballistic.toml's beads
+// fly ballistically (together, so they never touch),
 // so every particle in every frame of results.h5 must sit at
 // x0 + v0·t + ½·g·t² (velocity Verlet is exact for constant acceleration).
 
@@ -15,13 +16,13 @@ namespace {
 TEST(BallisticRun, EveryFrameMatchesTheClosedForm)
 {
   const auto dir = scratch_directory("ballistic") / "run";
-  const ProcessResult r = run_millsim({"run", demo_scene().string(), "--out", dir.string(), "--quiet"});
+  const ProcessResult r = run_millsim({"run", ballistic_scene().string(), "--out", dir.string(), "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   io::Hdf5Handle results = io::open_hdf5_file((dir / "results.h5").string());
   const auto times = io::read_real_dataset(results.id(), "time");
   ASSERT_EQ(times.size(), 21u);  // t = 0 to 0.2 s every 0.01 s
   const auto x0 = io::read_real_dataset(results.id(), "frames/000000/particles/position");
-  // demo.toml: v0 = (0.05, 0, 1) m/s, g = (0, 0, -9.81) m/s².
+  // ballistic.toml: v0 = (0.05, 0, 1) m/s, g = (0, 0, -9.81) m/s².
   const double v0[3] = {0.05, 0.0, 1.0}, g[3] = {0.0, 0.0, -9.81};
   for (std::size_t f = 0; f < times.size(); ++f) {
     char path[64];

@@ -41,7 +41,7 @@ TEST(Cli, RunRefusesABadSceneBeforeAnyWork)
 
 TEST(Cli, CheckPrintsTheResolvedSceneWithOverrides)
 {
-  const ProcessResult r = run_millsim({"check", demo_scene().string(), "--set", "simulation.time_step=2e-4", "--set", "output.interval=0.02"});
+  const ProcessResult r = run_millsim({"check", ballistic_scene().string(), "--set", "simulation.time_step=2e-4", "--set", "output.interval=0.02"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("time_step = 0.0002"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("interval = 0.02"), std::string::npos) << r.out;
@@ -64,7 +64,7 @@ TEST(Cli, InfoReportsTheExecutionSpaceAndThreads)
 TEST(Cli, CommandLineMistakesExitTwo)
 {
   for (const std::vector<std::string>& arguments :
-       {std::vector<std::string>{}, {"frobnicate"}, {"run"}, {"run", demo_scene().string(), "--threads", "0"}, {"check", demo_scene().string(), "--bogus"}}) {
+       {std::vector<std::string>{}, {"frobnicate"}, {"run"}, {"run", ballistic_scene().string(), "--threads", "0"}, {"check", ballistic_scene().string(), "--bogus"}}) {
     const ProcessResult r = run_millsim(arguments);
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
@@ -74,7 +74,7 @@ TEST(Cli, CommandLineMistakesExitTwo)
 TEST(Cli, OutputDirectoryThatIsAFileExitsTwo)
 {
   const auto file = write_text(scratch_directory("outfile") / "taken", "x");
-  const ProcessResult r = run_millsim({"run", demo_scene().string(), "--out", file.string(), "--quiet"});
+  const ProcessResult r = run_millsim({"run", ballistic_scene().string(), "--out", file.string(), "--quiet"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--out"), std::string::npos) << r.err;
 }

@@ -70,4 +70,7 @@ inline std::filesystem::path write_text(const std::filesystem::path& file, const
 
 inline std::filesystem::path demo_scene() { return std::filesystem::path(MILLSIM_SOURCE_DIR) / "scenes" / "demo.toml"; }
 
+// 512 beads flying together without contact: fast, and with a closed form.
+inline std::filesystem::path ballistic_scene() { return std::filesystem::path(MILLSIM_SOURCE_DIR) / "tests" / "scenes" / "ballistic.toml"; }
+
 }  // namespace millsim::testing

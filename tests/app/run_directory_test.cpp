@@ -16,16 +16,16 @@ namespace fs = std::filesystem;
 TEST(RunDirectory, DemoWritesEveryOutput)
 {
   const auto dir = scratch_directory("demo") / "run";
-  const ProcessResult r = run_millsim({"run", demo_scene().string(), "--out", dir.string(), "--quiet"}, "OMP_NUM_THREADS=2");
+  const ProcessResult r = run_millsim({"run", ballistic_scene().string(), "--out", dir.string(), "--quiet"}, "OMP_NUM_THREADS=2");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << "--quiet prints nothing on stderr: " << r.err;
   EXPECT_EQ(r.out, dir.string() + "\n") << "stdout names the run directory";
-  for (const char* name : {"scene.toml", "summary.json", "timeseries.csv", "results.h5", "results.xdmf"})
+  for (const char* name : {"scene.toml", "summary.json", "timeseries.csv", "spectrum.csv", "results.h5", "results.xdmf"})
     EXPECT_TRUE(fs::exists(dir / name)) << name;
 
   const auto summary = nlohmann::json::parse(slurp(dir / "summary.json"));
   EXPECT_EQ(summary["status"], "completed");
-  // demo.toml: 0.2 s at 1e-4 s per step, output every 0.01 s from t = 0.
+  // ballistic.toml: 0.2 s at 1e-4 s per step, output every 0.01 s from t = 0.
   EXPECT_EQ(summary["steps"], 2000);
   EXPECT_DOUBLE_EQ(summary["simulated_time_s"].get<double>(), 0.2);
   EXPECT_EQ(summary["outputs"], 21);
@@ -46,46 +46,53 @@ TEST(RunDirectory, DemoWritesEveryOutput)
 TEST(RunDirectory, NumericalFailureExitsThreeAndKeepsTheLastCompleteOutput)
 {
   const auto dir = scratch_directory("failure");
-  // Initial speed 1e308 m/s: x = 1e308 after one 1 s step, 2e308 = infinity
-  // after the second. The detector scans every step (check_interval = 1).
-  const auto scene = write_text(dir / "overflow.toml", R"(
+  // A bead launched at 1000 m/s, ten times simulation.max_speed: the
+  // runaway detector (scanning every step, check_interval = 1) stops the run
+  // at step 1, after the output at t = 0 was written.
+  const auto scene = write_text(dir / "runaway.toml", R"(
 [simulation]
-end_time = 10.0
-time_step = 1.0
+end_time = 1e-3
+time_step = 1e-6
 gravity = [0.0, 0.0, 0.0]
 check_interval = 1
+max_speed = 100.0
 [output]
-interval = 5.0
+interval = 5e-4
+[domain]
+lower = [-1.0, -1.0, -1.0]
+upper = [1.0, 1.0, 1.0]
 [materials.bead]
 density = 3900.0
 [particles]
 material = "bead"
-count = 3
-radius = 1e-3
-initial_velocity = [1e308, 0.0, 0.0]
+count = 1
+initial_velocity = [1000.0, 0.0, 0.0]
 [particles.region]
 lower = [0.0, 0.0, 0.0]
-upper = [0.006, 0.002, 0.002]
+upper = [0.002, 0.002, 0.002]
+[particles.sizes.beads]
+diameter_min = 2e-3
+diameter_max = 2e-3
 )");
   const ProcessResult r = run_millsim({"run", scene.string(), "--out", (dir / "run").string(), "--quiet"});
   EXPECT_EQ(r.exit_code, 3) << r.err;
-  EXPECT_NE(r.err.find("numerical failure at step 2, t = 2 s, particle 0: non-finite position or velocity"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("numerical failure at step 1, t = 1e-06 s, particle 0: runaway kinetic energy"), std::string::npos) << r.err;
   const auto summary = nlohmann::json::parse(slurp(dir / "run" / "summary.json"));
   EXPECT_EQ(summary["status"], "failed");
-  EXPECT_EQ(summary["error"]["step"], 2);
+  EXPECT_EQ(summary["error"]["step"], 1);
   EXPECT_EQ(summary["error"]["last_complete_output_step"], 0);
-  // The output at t = 0 is complete and readable; nothing non-finite was written.
+  // The output at t = 0 is complete and readable.
   io::Hdf5Handle results = io::open_hdf5_file((dir / "run" / "results.h5").string());
   EXPECT_EQ(io::read_real_dataset(results.id(), "time"), std::vector<double>{0.0});
   const auto x = io::read_real_dataset(results.id(), "frames/000000/particles/position");
-  EXPECT_EQ(x.size(), 9u);
-  for (double value : x) EXPECT_TRUE(std::isfinite(value));
+  ASSERT_EQ(x.size(), 3u);
+  EXPECT_DOUBLE_EQ(x[0], 0.001);  // the lattice site: one radius from the region's corner (+0.1% clearance)
 }
 
 TEST(RunDirectory, ProgressLinesWhenNotQuiet)
 {
   const auto dir = scratch_directory("progress");
-  const ProcessResult r = run_millsim({"run", demo_scene().string(), "--out", (dir / "run").string(), "--set", "output.progress_interval=1e-6"});
+  const ProcessResult r = run_millsim({"run", ballistic_scene().string(), "--out", (dir / "run").string(), "--set", "output.progress_interval=1e-6"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("steps/s"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("ETA"), std::string::npos) << r.err;
@@ -97,16 +104,16 @@ TEST(RunDirectory, ProgressLinesWhenNotQuiet)
 TEST(RunDirectory, ARunRepeatsExactly)
 {
   const auto dir = scratch_directory("repeat");
-  ASSERT_EQ(run_millsim({"run", demo_scene().string(), "--out", (dir / "a").string(), "--quiet"}).exit_code, 0);
-  ASSERT_EQ(run_millsim({"run", demo_scene().string(), "--out", (dir / "b").string(), "--quiet"}).exit_code, 0);
+  ASSERT_EQ(run_millsim({"run", ballistic_scene().string(), "--out", (dir / "a").string(), "--quiet"}).exit_code, 0);
+  ASSERT_EQ(run_millsim({"run", ballistic_scene().string(), "--out", (dir / "b").string(), "--quiet"}).exit_code, 0);
   EXPECT_EQ(slurp(dir / "a" / "timeseries.csv"), slurp(dir / "b" / "timeseries.csv"));
 }
 
 TEST(RunDirectory, ARerunReplacesTheEarlierRunsFrames)
 {
   const auto dir = scratch_directory("rerun") / "run";
-  ASSERT_EQ(run_millsim({"run", demo_scene().string(), "--out", dir.string(), "--quiet"}).exit_code, 0);
-  ASSERT_EQ(run_millsim({"run", demo_scene().string(), "--out", dir.string(), "--quiet", "--set", "simulation.end_time=0.05"}).exit_code, 0);
+  ASSERT_EQ(run_millsim({"run", ballistic_scene().string(), "--out", dir.string(), "--quiet"}).exit_code, 0);
+  ASSERT_EQ(run_millsim({"run", ballistic_scene().string(), "--out", dir.string(), "--quiet", "--set", "simulation.end_time=0.05"}).exit_code, 0);
   const auto frames = std::distance(fs::directory_iterator(dir / "frames"), fs::directory_iterator());
   EXPECT_EQ(frames, 6) << "t = 0 to 0.05 s every 0.01 s; none left from the longer run";
 }

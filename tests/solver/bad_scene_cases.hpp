@@ -13,8 +13,8 @@ namespace millsim::testing {
 // Lines are numbered in comments so each case can state where its problem is.
 inline const std::string valid_scene =
     "[simulation]\n"                        // 1
-    "end_time = 0.01\n"                     // 2
-    "time_step = 1e-4\n"                    // 3
+    "end_time = 1e-4\n"                     // 2
+    "time_step = 1e-6\n"                    // 3
     "\n"                                    // 4
     "[materials.bead]\n"                    // 5
     "density = 3900.0\n"                    // 6
@@ -22,11 +22,18 @@ inline const std::string valid_scene =
     "[particles]\n"                         // 8
     "material = \"bead\"\n"                 // 9
     "count = 8\n"                           // 10
-    "radius = 1e-3\n"                       // 11
-    "\n"                                    // 12
-    "[particles.region]\n"                  // 13
-    "lower = [0.0, 0.0, 0.0]\n"             // 14
-    "upper = [0.004, 0.004, 0.004]\n";      // 15
+    "\n"                                    // 11
+    "[particles.region]\n"                  // 12
+    "lower = [0.0, 0.0, 0.0]\n"             // 13
+    "upper = [0.006, 0.006, 0.006]\n"       // 14
+    "\n"                                    // 15
+    "[particles.sizes.beads]\n"             // 16
+    "diameter_min = 2e-3\n"                 // 17
+    "diameter_max = 2e-3\n"                 // 18
+    "\n"                                    // 19
+    "[domain]\n"                            // 20
+    "lower = [0.0, 0.0, 0.0]\n"             // 21
+    "upper = [0.01, 0.01, 0.01]\n";         // 22
 
 struct BadSceneCase {
   std::string name;
@@ -51,50 +58,76 @@ inline std::string edit(const std::string& old_text, const std::string& new_text
 
 inline std::vector<BadSceneCase> bad_scene_cases()
 {
-  const std::string region = "\n[particles.region]\nlower = [0.0, 0.0, 0.0]\nupper = [0.004, 0.004, 0.004]\n";
+  const std::string region = "[particles.region]\nlower = [0.0, 0.0, 0.0]\nupper = [0.006, 0.006, 0.006]\n\n";
+  const std::string domain = "\n[domain]\nlower = [0.0, 0.0, 0.0]\nupper = [0.01, 0.01, 0.01]\n";
+  const std::string sizes = "[particles.sizes.beads]\ndiameter_min = 2e-3\ndiameter_max = 2e-3\n";
   return {
-      {"UnknownKeyWithSuggestion", edit("time_step = 1e-4\n", "time_step = 1e-4\ntme_step = 2e-4\n"), {}, "simulation.tme_step",
+      {"UnknownKeyWithSuggestion", edit("time_step = 1e-6\n", "time_step = 1e-6\ntme_step = 2e-4\n"), {}, "simulation.tme_step",
        "unknown key; did you mean simulation.time_step?", 4},
       {"UnknownSectionWithSuggestion", valid_scene + "\n[outptu]\ninterval = 0.01\n", {}, "outptu", "did you mean output?", -1},
       {"UnknownKeyWithoutSuggestionListsTheKeys", edit("density = 3900.0\n", "density = 3900.0\ncolour = \"red\"\n"), {},
        "materials.bead.colour", "keys in [materials.bead] are: density, youngs_modulus", 7},
-      {"NumberGivenAsString", edit("time_step = 1e-4", "time_step = \"fast\""), {}, "simulation.time_step",
+      {"NumberGivenAsString", edit("time_step = 1e-6", "time_step = \"fast\""), {}, "simulation.time_step",
        "expected a finite number > 0 (s)", 3},
-      {"VectorWithTwoComponents", edit("end_time = 0.01\n", "end_time = 0.01\ngravity = [0.0, -9.81]\n"), {}, "simulation.gravity",
+      {"VectorWithTwoComponents", edit("end_time = 1e-4\n", "end_time = 1e-4\ngravity = [0.0, -9.81]\n"), {}, "simulation.gravity",
        "expected an array of 3 finite numbers (m/s²)", 3},
       {"IntegerGivenAsFraction", edit("count = 8", "count = 8.5"), {}, "particles.count", "expected an integer in [1, 100000000]", 10},
       {"StringGivenAsNumber", edit("material = \"bead\"", "material = 5"), {}, "particles.material", "expected a string", 9},
-      {"MissingRequiredKey", edit("end_time = 0.01\n", ""), {}, "simulation.end_time", "expected a finite number > 0 (s)", 0},
-      {"MissingRequiredSection", edit("[simulation]\nend_time = 0.01\ntime_step = 1e-4\n", ""), {}, "simulation",
+      {"MissingRequiredKey", edit("end_time = 1e-4\n", ""), {}, "simulation.end_time", "expected a finite number > 0 (s)", 0},
+      {"MissingRequiredSection", edit("[simulation]\nend_time = 1e-4\ntime_step = 1e-6\n", ""), {}, "simulation",
        "expected a table [simulation]", 0},
-      {"MissingRequiredSubsection", edit(region.substr(1), ""), {}, "particles.region", "expected a table [particles.region]", 0},
+      {"MissingRequiredSubsection", edit(region, ""), {}, "particles.region", "expected a table [particles.region]", 0},
+      {"MissingSizeDistribution", edit(sizes, ""), {}, "particles.sizes", "expected a table [particles.sizes]", 0},
+      {"MissingDomain", edit(domain, ""), {}, "domain", "a scene with particles needs one", 0},
       {"NegativeDensity", edit("density = 3900.0", "density = -3900.0"), {}, "materials.bead.density",
        "expected a finite number > 0 (kg/m³)", 6},
-      {"NegativeRadius", edit("radius = 1e-3", "radius = -1e-3"), {}, "particles.radius", "expected a finite number > 0 (m)", 11},
-      {"ZeroRadius", edit("radius = 1e-3", "radius = 0.0"), {}, "particles.radius", "expected a finite number > 0 (m)", 11},
+      {"NegativeDiameter", edit("diameter_min = 2e-3", "diameter_min = -2e-3"), {}, "particles.sizes.beads.diameter_min",
+       "expected a finite number > 0 (m)", 17},
+      {"ZeroDiameter", edit("diameter_max = 2e-3", "diameter_max = 0.0"), {}, "particles.sizes.beads.diameter_max",
+       "expected a finite number > 0 (m)", 18},
+      {"LargestDiameterBelowSmallest", edit("diameter_max = 2e-3", "diameter_max = 1e-3"), {}, "particles.sizes.beads.diameter_max",
+       "expected at least particles.sizes.beads.diameter_min", 18},
+      {"GaussianKeyOnUniformSizes", edit("diameter_max = 2e-3\n", "diameter_max = 2e-3\nstd_diameter = 1e-4\n"), {},
+       "particles.sizes.beads.std_diameter", "expected only for distribution = \"gaussian\"", 19},
+      {"MassFractionsNotAddingUpToOne", edit("diameter_max = 2e-3\n", "diameter_max = 2e-3\nmass_fraction = 0.5\n"), {},
+       "particles.sizes.beads.mass_fraction", "add up to 1", 19},
+      {"NeitherCountNorMass", edit("count = 8\n", ""), {}, "particles.count", "exactly one of particles.count and particles.mass", 0},
+      {"BothCountAndMass", edit("count = 8\n", "count = 8\nmass = 0.01\n"), {}, "particles.mass",
+       "exactly one of particles.count and particles.mass", 11},
+      {"CylinderKeyOnABoxRegion", edit("upper = [0.006, 0.006, 0.006]\n", "upper = [0.006, 0.006, 0.006]\nheight = 0.01\n"), {},
+       "particles.region.height", "expected only for shape = \"cylinder\"", 15},
       {"PoissonRatioOfOneHalf", edit("density = 3900.0\n", "density = 3900.0\npoisson_ratio = 0.5\n"), {},
        "materials.bead.poisson_ratio", "expected a finite number in [0, 0.5)", 7},
       {"NegativePoissonRatio", edit("density = 3900.0\n", "density = 3900.0\npoisson_ratio = -0.1\n"), {},
        "materials.bead.poisson_ratio", "expected a finite number in [0, 0.5)", 7},
       {"NegativeFriction", edit("density = 3900.0\n", "density = 3900.0\nsliding_friction = -0.2\n"), {},
        "materials.bead.sliding_friction", "expected a finite number >= 0", 7},
-      {"DampingAboveCritical", edit("density = 3900.0\n", "density = 3900.0\ndamping_ratio = 1.5\n"), {},
-       "materials.bead.damping_ratio", "expected a finite number in [0, 1]", 7},
-      {"ZeroTimeStep", edit("time_step = 1e-4", "time_step = 0.0"), {}, "simulation.time_step", "expected a finite number > 0 (s)", 3},
-      {"NotANumberTimeStep", edit("time_step = 1e-4", "time_step = nan"), {}, "simulation.time_step", "expected a finite number > 0", 3},
-      {"TimeStepLongerThanTheRun", edit("time_step = 1e-4", "time_step = 0.1"), {}, "simulation.time_step",
-       "expected at most simulation.end_time", 3},
-      {"OutputIntervalBelowTimeStep", valid_scene + "\n[output]\ninterval = 1e-5\n", {}, "output.interval",
-       "expected at least simulation.time_step", 18},
+      {"DampingAtCritical", edit("density = 3900.0\n", "density = 3900.0\ndamping_ratio = 1.0\n"), {},
+       "materials.bead.damping_ratio", "expected a finite number in [0, 1)", 7},
+      {"ZeroTimeStep", edit("time_step = 1e-6", "time_step = 0.0"), {}, "simulation.time_step", "expected a finite number > 0 (s)", 3},
+      {"NotANumberTimeStep", edit("time_step = 1e-6", "time_step = nan"), {}, "simulation.time_step", "expected a finite number > 0", 3},
+      {"TimeStepAboveTheStabilityLimit", edit("time_step = 1e-6", "time_step = 1e-4"), {}, "simulation.time_step",
+       "the stability limit of the stiffest contact; set simulation.force_time_step = true", 3},
+      {"TimeStepAndTimeStepFactor", edit("time_step = 1e-6\n", "time_step = 1e-6\ntime_step_factor = 0.2\n"), {},
+       "simulation.time_step_factor", "either simulation.time_step or simulation.time_step_factor", 4},
+      {"TimeStepLongerThanTheRun", edit("time_step = 1e-6", "time_step = 0.1\nforce_time_step = true"), {}, "simulation.time_step",
+       "expected a time step of at most simulation.end_time", 3},
+      {"OutputIntervalBelowTimeStep", valid_scene + "\n[output]\ninterval = 1e-7\n", {}, "output.interval", "expected at least the time step", 25},
       {"UnknownMaterial", edit("material = \"bead\"", "material = \"steel\""), {}, "particles.material",
        "expected the name of a [materials.NAME] table: bead", 9},
       {"MaterialThatIsNotATable", edit("[materials.bead]\ndensity = 3900.0\n", "[materials]\nbead = 5\n"), {}, "materials.bead",
        "expected a table [materials.NAME]", 6},
-      {"MoreParticlesThanFit", edit("count = 8", "count = 9"), {}, "particles.count", "expected at most 8", 10},
-      {"InvertedDomain", valid_scene + "\n[domain]\nlower = [0.0, 0.0, 0.0]\nupper = [0.1, -0.1, 0.1]\n", {}, "domain.upper",
-       "expected every component above domain.lower", 19},
-      {"RegionOutsideDomain", valid_scene + "\n[domain]\nlower = [0.0, 0.0, 0.0]\nupper = [0.003, 0.1, 0.1]\n", {},
-       "particles.region.upper", "expected inside the domain", 15},
+      {"UnknownWallMaterial", valid_scene + "\n[plane_walls.floor]\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\nmaterial = \"glass\"\n", {},
+       "plane_walls.floor.material", "expected the name of a [materials.NAME] table: bead", 27},
+      {"ZeroWallNormal", valid_scene + "\n[plane_walls.floor]\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 0.0]\nmaterial = \"bead\"\n", {},
+       "plane_walls.floor.normal", "expected a non-zero vector", 26},
+      {"PairOfUnknownMaterials", valid_scene + "\n[pairs.x]\nmaterials = [\"bead\", \"steel\"]\n", {}, "pairs.x.materials",
+       "expected the name of a [materials.NAME] table", 25},
+      {"MoreParticlesThanFit", edit("count = 8", "count = 15"), {}, "particles.count", "expected at most 14 spheres", 10},
+      {"InvertedDomain", edit("upper = [0.01, 0.01, 0.01]", "upper = [0.01, -0.01, 0.01]"), {}, "domain.upper",
+       "expected every component above domain.lower", 22},
+      {"RegionOutsideDomain", edit("upper = [0.01, 0.01, 0.01]", "upper = [0.005, 0.01, 0.01]"), {}, "particles.region.upper",
+       "expected the region inside the domain", 14},
       {"TomlSyntaxError", edit("count = 8", "count = = 8"), {}, "", "expected valid TOML", 10},
       {"SetOutOfRange", valid_scene, {"simulation.time_step=0"}, "simulation.time_step", "expected a finite number > 0 (s)", 0, true},
       {"SetUnknownKey", valid_scene, {"simulation.timestep=1e-4"}, "simulation.timestep", "did you mean simulation.time_step?", 0, true},

@@ -3,6 +3,7 @@
 // resolve with every default filled in and read back unchanged.
 
 #include "bad_scene_cases.hpp"
+#include "solver/dem/insertion.hpp"
 #include "solver/errors.hpp"
 #include "solver/scene/scene.hpp"
 
@@ -25,6 +26,15 @@ fs::path write_scene(const std::string& name, const std::string& text)
   return file;
 }
 
+// What `millsim check` does: validate the scene, then plan the insertion
+// (which can still find that the particles do not fit).
+Scene validate(const std::string& file, const std::vector<std::string>& overrides = {})
+{
+  Scene scene = load_scene(file, overrides);
+  if (scene.particles) dem::insert_particles(scene);
+  return scene;
+}
+
 class BadScene : public ::testing::TestWithParam<testing::BadSceneCase> {};
 
 TEST_P(BadScene, GivesOneIssueNamingTheKey)
@@ -32,7 +42,7 @@ TEST_P(BadScene, GivesOneIssueNamingTheKey)
   const auto& c = GetParam();
   const fs::path file = write_scene(c.name, c.scene);
   try {
-    load_scene(file.string(), c.overrides);
+    validate(file.string(), c.overrides);
     FAIL() << "the scene was accepted";
   } catch (const InputError& e) {
     ASSERT_EQ(e.issues().size(), 1u) << e.what();
@@ -53,10 +63,10 @@ INSTANTIATE_TEST_SUITE_P(EveryKind, BadScene, ::testing::ValuesIn(testing::bad_s
 TEST(SceneValidation, ReportsEveryProblemInFileOrder)
 {
   std::string text = testing::edit("density = 3900.0", "density = -1.0");
-  text.replace(text.find("time_step = 1e-4"), 16, "time_step = -1.0");
+  text.replace(text.find("time_step = 1e-6"), 16, "time_step = -1.0");
   const fs::path both = write_scene("two_problems", text);
   try {
-    load_scene(both.string());
+    validate(both.string());
     FAIL() << "the scene was accepted";
   } catch (const InputError& e) {
     ASSERT_EQ(e.issues().size(), 2u) << e.what();
@@ -84,16 +94,19 @@ TEST(SceneValidation, DefaultsAreFilledIn)
   EXPECT_EQ(scene.materials[0].poisson_ratio, 0.21);
   EXPECT_EQ(scene.materials[0].damping_ratio, 0.5);
   EXPECT_EQ(scene.resolved.values.at("output.interval").file, "default");
-  EXPECT_FALSE(scene.domain.has_value()) << "an optional section absent from the scene stays absent";
-  EXPECT_EQ(scene.step_count(), 100);  // 0.01 s / 1e-4 s, exact in decimal despite binary round-off
+  EXPECT_EQ(scene.resolved.table_names("plane_walls").size(), 0u) << "an optional section absent from the scene stays absent";
+  EXPECT_FALSE(scene.resolved.sections.count("plane_walls"));
+  EXPECT_EQ(scene.step_count(), 100);  // 1e-4 s / 1e-6 s, exact in decimal despite binary round-off
+  // Pair defaults are the means of the two materials' values (one material here).
+  EXPECT_EQ(scene.pairs[0][0].sliding_friction, 0.11);
 }
 
 TEST(SceneValidation, SetOverridesTakeEffect)
 {
   const Scene scene = load_scene(write_scene("overrides", testing::valid_scene).string(),
-                                 {"simulation.time_step=2e-4", "particles.material=bead", "output.interval=0.005",
+                                 {"simulation.time_step=2e-6", "particles.material=bead", "output.interval=0.005",
                                   "simulation.gravity=[0, 0, -1.62]"});
-  EXPECT_EQ(scene.time_step, 2e-4);
+  EXPECT_EQ(scene.time_step, 2e-6);
   EXPECT_EQ(scene.output_interval, 0.005);
   EXPECT_EQ(scene.gravity, (Vector3{0, 0, -1.62}));
   EXPECT_EQ(scene.resolved.values.at("simulation.time_step").file, "--set");
@@ -102,7 +115,7 @@ TEST(SceneValidation, SetOverridesTakeEffect)
 TEST(SceneValidation, ResolvedSceneReadsBackIdentically)
 {
   const fs::path demo = fs::path(MILLSIM_SOURCE_DIR) / "scenes" / "demo.toml";
-  const Scene first = load_scene(demo.string(), {"simulation.time_step=3e-5"});
+  const Scene first = load_scene(demo.string(), {"simulation.time_step_factor=0.15"});
   const fs::path copy = write_scene("resolved", resolved_scene_toml(first.resolved, "test"));
   const Scene second = load_scene(copy.string());
   ASSERT_EQ(first.resolved.values.size(), second.resolved.values.size());

@@ -1,0 +1,218 @@
+#include "contact_forces.hpp"
+
+#include <cmath>
+
+namespace millsim {
+
+namespace {
+
+struct ContactSums {
+  Real max_ratio;
+  int worst;
+  long long touching;
+  KOKKOS_INLINE_FUNCTION ContactSums() : max_ratio(0), worst(-1), touching(0) {}
+  template <class Into, class From>
+  KOKKOS_INLINE_FUNCTION static void accumulate(Into& into, const From& from)
+  {
+    if (from.max_ratio > into.max_ratio || (from.max_ratio == into.max_ratio && from.worst > into.worst)) {
+      into.max_ratio = from.max_ratio;
+      into.worst = from.worst;
+    }
+    into.touching += from.touching;
+  }
+  KOKKOS_INLINE_FUNCTION ContactSums& operator+=(const ContactSums& o)
+  {
+    accumulate(*this, o);
+    return *this;
+  }
+#if MILLSIM_KOKKOS_VOLATILE_JOIN
+  KOKKOS_INLINE_FUNCTION void operator+=(const volatile ContactSums& o) volatile { accumulate(*this, o); }
+#endif
+};
+
+KOKKOS_INLINE_FUNCTION Vec3 row(const View<Real* [3]>& v, int i) { return {v(i, 0), v(i, 1), v(i, 2)}; }
+
+KOKKOS_INLINE_FUNCTION ContactParameters law_parameters(const MaterialPair& m, Real normal_stiffness)
+{
+  return {normal_stiffness, m.normal_damping_ratio, m.tangential_stiffness_ratio * normal_stiffness, m.tangential_damping_ratio,
+          m.sliding_friction, m.rolling_friction};
+}
+
+}  // namespace
+}  // namespace millsim
+
+namespace Kokkos {
+template <>
+struct reduction_identity<millsim::ContactSums> {
+  KOKKOS_FORCEINLINE_FUNCTION static millsim::ContactSums sum() { return millsim::ContactSums(); }
+};
+}  // namespace Kokkos
+
+namespace millsim {
+
+ContactSummary particle_contact_forces(const ParticleState& state, NeighborList& list, const MaterialPairTable& pairs, Real dt,
+                                       const CollisionSpectrum& spectrum)
+{
+  const auto x = state.position;
+  const auto v = state.velocity;
+  const auto w = state.angular_velocity;
+  const auto force = state.force;
+  const auto torque = state.torque;
+  const auto radius = state.radius;
+  const auto mass = state.mass;
+  const auto inertia = state.inertia;
+  const auto stiffness = state.stiffness_factor;
+  const auto material = state.material;
+  const auto id = state.id;
+  const auto offsets = list.offsets;
+  const auto partner = list.partner;
+  const auto spring = list.spring;
+  const auto touching = list.touching;
+  const auto counts = spectrum.counts;
+  const Real log_lowest = std::log10(spectrum.lowest_energy);
+  const Real bins_per_decade = spectrum.bins_per_decade;
+  const int last_bin = static_cast<int>(counts.extent(0)) - 1;
+
+  ContactSums sums;
+  Kokkos::parallel_reduce(
+      "millsim::particle_contact_forces", range(state.size()),
+      KOKKOS_LAMBDA(const int i, ContactSums& acc) {
+        const Vec3 x_i = row(x, i), v_i = row(v, i), w_i = row(w, i);
+        Vec3 f{0, 0, 0}, t{0, 0, 0};
+        for (int s = offsets(i); s < offsets(i + 1); ++s) {
+          const int j = partner(s);
+          const Vec3 d = x_i - row(x, j);
+          const Real distance = norm(d);
+          const Real overlap = radius(i) + radius(j) - distance;
+          if (!(overlap > 0) || distance == 0) {
+            touching(s) = 0;
+            for (int k = 0; k < 3; ++k) spring(s, k) = 0;
+            continue;
+          }
+          ContactGeometry g;
+          g.normal = (1 / distance) * d;
+          g.overlap = overlap;
+          g.effective_mass = mass(i) * mass(j) / (mass(i) + mass(j));
+          g.effective_radius = radius(i) * radius(j) / (radius(i) + radius(j));
+          g.effective_inertia = inertia(i) * inertia(j) / (inertia(i) + inertia(j));
+          g.radius_i = radius(i);
+          g.radius_j = radius(j);
+          const Real k_n = stiffness(i) * stiffness(j) / (stiffness(i) + stiffness(j));
+          Vec3 xi{spring(s, 0), spring(s, 1), spring(s, 2)};
+          const ContactResult r = linear_contact(law_parameters(pairs(material(i), material(j)), k_n), g, v_i, w_i, row(v, j), row(w, j), dt, xi);
+          spring(s, 0) = xi.x;
+          spring(s, 1) = xi.y;
+          spring(s, 2) = xi.z;
+          f = f + r.force;
+          t = t + r.torque;
+          // Impact: first step of overlap. Each pair is listed from both sides;
+          // the side with the lower id counts it.
+          if (touching(s) == 0 && id(i) < id(j)) {
+            const Real energy = Real(0.5) * g.effective_mass * r.normal_velocity * r.normal_velocity;
+            const Real position = energy > 0 ? (math::log10(energy) - log_lowest) * bins_per_decade : Real(-1);
+            if (position >= 0) {  // below the lowest edge: not counted (paper: lower limit 1e-15 J)
+              const int bin = position < last_bin ? static_cast<int>(position) : last_bin;
+              Kokkos::atomic_increment(&counts(bin));
+            }
+          }
+          touching(s) = 1;
+          acc.touching += 1;
+          const Real ratio = overlap / (radius(i) < radius(j) ? radius(i) : radius(j));
+          if (ratio > acc.max_ratio) {
+            acc.max_ratio = ratio;
+            acc.worst = i;
+          }
+        }
+        force(i, 0) = f.x;
+        force(i, 1) = f.y;
+        force(i, 2) = f.z;
+        torque(i, 0) = t.x;
+        torque(i, 1) = t.y;
+        torque(i, 2) = t.z;
+      },
+      Kokkos::Sum<ContactSums>(sums));
+  return {sums.max_ratio, sums.worst, sums.touching, 0};
+}
+
+ContactSummary wall_contact_forces(const ParticleState& state, WallHistory& history, const View<AnalyticWall*>& walls,
+                                   const MaterialPairTable& pairs, Real dt)
+{
+  const auto x = state.position;
+  const auto v = state.velocity;
+  const auto w = state.angular_velocity;
+  const auto force = state.force;
+  const auto torque = state.torque;
+  const auto radius = state.radius;
+  const auto mass = state.mass;
+  const auto inertia = state.inertia;
+  const auto stiffness = state.stiffness_factor;
+  const auto material = state.material;
+  const auto spring = history.spring;
+  const auto touching = history.touching;
+  const int wall_count = static_cast<int>(walls.extent(0));
+
+  ContactSums sums;
+  Kokkos::parallel_reduce(
+      "millsim::wall_contact_forces", range(state.size()),
+      KOKKOS_LAMBDA(const int i, ContactSums& acc) {
+        const Vec3 x_i = row(x, i), v_i = row(v, i), w_i = row(w, i);
+        Vec3 f{0, 0, 0}, t{0, 0, 0};
+        for (int k = 0; k < wall_count; ++k) {
+          const AnalyticWall& wall = walls(k);
+          Vec3 n;
+          Real gap;  // distance from the centre to the wall surface, on the media side
+          if (wall.shape == WallShape::plane) {
+            n = wall.direction;
+            gap = dot(x_i - wall.point, n);
+          } else {
+            const Vec3 d = x_i - wall.point;
+            const Vec3 radial = d - dot(d, wall.direction) * wall.direction;
+            const Real rho = norm(radial);
+            const Vec3 outward = rho > 0 ? (1 / rho) * radial : Vec3{1, 0, 0};
+            n = wall.media_inside ? -outward : outward;
+            gap = wall.media_inside ? wall.radius - rho : rho - wall.radius;
+          }
+          const Real overlap = radius(i) - gap;
+          if (!(overlap > 0)) {
+            touching(i, k) = 0;
+            for (int c = 0; c < 3; ++c) spring(i, k, c) = 0;
+            continue;
+          }
+          ContactGeometry g;
+          g.normal = n;
+          g.overlap = overlap;
+          g.effective_mass = mass(i);
+          g.effective_radius = radius(i);
+          g.effective_inertia = inertia(i);
+          g.radius_i = radius(i);
+          g.radius_j = 0;
+          const Real s_w = wall.stiffness_per_radius * radius(i) + wall.stiffness_constant;
+          const Real k_n = stiffness(i) * s_w / (stiffness(i) + s_w);
+          Vec3 xi{spring(i, k, 0), spring(i, k, 1), spring(i, k, 2)};
+          const ContactResult r =
+              linear_contact(law_parameters(pairs(material(i), wall.material), k_n), g, v_i, w_i, Vec3{0, 0, 0}, Vec3{0, 0, 0}, dt, xi);
+          spring(i, k, 0) = xi.x;
+          spring(i, k, 1) = xi.y;
+          spring(i, k, 2) = xi.z;
+          touching(i, k) = 1;
+          f = f + r.force;
+          t = t + r.torque;
+          acc.touching += 1;
+          const Real ratio = overlap / radius(i);
+          if (ratio > acc.max_ratio) {
+            acc.max_ratio = ratio;
+            acc.worst = i;
+          }
+        }
+        force(i, 0) += f.x;
+        force(i, 1) += f.y;
+        force(i, 2) += f.z;
+        torque(i, 0) += t.x;
+        torque(i, 1) += t.y;
+        torque(i, 2) += t.z;
+      },
+      Kokkos::Sum<ContactSums>(sums));
+  return {sums.max_ratio, sums.worst, 0, sums.touching};
+}
+
+}  // namespace millsim

@@ -1,0 +1,299 @@
+#include "contact_search.hpp"
+
+#include <Kokkos_Sort.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace millsim {
+
+CellGrid make_cell_grid(const Real lower[3], const Real upper[3], Real min_cell_size, std::size_t particle_count)
+{
+  CellGrid grid;
+  const double max_cells = std::max(8.0 * static_cast<double>(particle_count), 32768.0);
+  Real size = min_cell_size;
+  for (;;) {
+    double cells = 1;
+    for (int d = 0; d < 3; ++d) cells *= std::max(1.0, std::floor((upper[d] - lower[d]) / size));
+    if (cells <= max_cells) break;
+    size *= 1.1;
+  }
+  grid.cell_size = size;
+  for (int d = 0; d < 3; ++d) {
+    grid.lower[d] = lower[d];
+    grid.dims[d] = std::max(1, static_cast<int>(std::floor((upper[d] - lower[d]) / size)));
+  }
+  // With floor() the cells are at least `size` wide: stretch them to the domain.
+  Real stretched = size;
+  for (int d = 0; d < 3; ++d) stretched = std::max(stretched, (upper[d] - lower[d]) / grid.dims[d]);
+  grid.cell_size = stretched;
+  for (int d = 0; d < 3; ++d) grid.dims[d] = std::max(1, static_cast<int>(std::floor((upper[d] - lower[d]) / stretched)));
+  return grid;
+}
+
+namespace {
+
+struct CellIndexer {
+  Real lower0, lower1, lower2, inverse_size;
+  int nx, ny, nz;
+
+  explicit CellIndexer(const CellGrid& g)
+      : lower0(g.lower[0]), lower1(g.lower[1]), lower2(g.lower[2]), inverse_size(1 / g.cell_size), nx(g.dims[0]), ny(g.dims[1]), nz(g.dims[2])
+  {
+  }
+  // Clamped into the grid: a particle outside still gets a cell (and is
+  // counted as outside by the caller) so no index runs out of bounds.
+  KOKKOS_INLINE_FUNCTION int axis(Real x, Real lower, int n, bool& outside) const
+  {
+    const Real u = (x - lower) * inverse_size;
+    if (!(u >= 0)) {
+      outside = true;
+      return 0;
+    }
+    if (u >= n) {
+      outside = outside || u > n + Real(1e-9);
+      return n - 1;
+    }
+    return static_cast<int>(u);
+  }
+  KOKKOS_INLINE_FUNCTION int cell(int ix, int iy, int iz) const { return ix + nx * (iy + ny * iz); }
+};
+
+// Calls visit(j) for every particle j != i within contact distance plus skin
+// of particle i, scanning the 27 cells around i's cell in a fixed order.
+struct NeighborCandidates {
+  CellIndexer indexer;
+  View<Real* [3]> x;
+  View<Real*> radius;
+  View<int*> cell_start;
+  Real skin;
+
+  template <class Visit>
+  KOKKOS_INLINE_FUNCTION void operator()(const int i, Visit&& visit) const
+  {
+    bool out = false;
+    const int ix = indexer.axis(x(i, 0), indexer.lower0, indexer.nx, out);
+    const int iy = indexer.axis(x(i, 1), indexer.lower1, indexer.ny, out);
+    const int iz = indexer.axis(x(i, 2), indexer.lower2, indexer.nz, out);
+    for (int cz = iz - 1; cz <= iz + 1; ++cz) {
+      if (cz < 0 || cz >= indexer.nz) continue;
+      for (int cy = iy - 1; cy <= iy + 1; ++cy) {
+        if (cy < 0 || cy >= indexer.ny) continue;
+        for (int cx = ix - 1; cx <= ix + 1; ++cx) {
+          if (cx < 0 || cx >= indexer.nx) continue;
+          const int c = indexer.cell(cx, cy, cz);
+          for (int j = cell_start(c); j < cell_start(c + 1); ++j) {
+            if (j == i) continue;
+            const Real dx = x(i, 0) - x(j, 0), dy = x(i, 1) - x(j, 1), dz = x(i, 2) - x(j, 2);
+            const Real reach = radius(i) + radius(j) + skin;
+            if (dx * dx + dy * dy + dz * dz < reach * reach) visit(j);
+          }
+        }
+      }
+    }
+  }
+};
+
+template <class ViewType, class Scratch>
+void permute_rows(const ViewType& field, const Scratch& scratch, const View<int*>& permutation)
+{
+  Kokkos::parallel_for(
+      "millsim::permute", range(permutation.extent(0)), KOKKOS_LAMBDA(const int i) {
+        const int from = permutation(i);
+        for (std::size_t c = 0; c < field.extent(1); ++c) scratch(i, c) = field(from, c);
+      });
+  Kokkos::deep_copy(field, Kokkos::subview(scratch, std::make_pair(std::size_t(0), field.extent(0)), Kokkos::ALL));
+}
+
+template <class ViewType, class Scratch>
+void permute_scalars(const ViewType& field, const Scratch& scratch, const View<int*>& permutation)
+{
+  Kokkos::parallel_for(
+      "millsim::permute", range(permutation.extent(0)), KOKKOS_LAMBDA(const int i) { scratch(i) = field(permutation(i)); });
+  Kokkos::deep_copy(field, scratch);
+}
+
+NeighborList allocate_list(std::size_t particles, std::size_t slots)
+{
+  NeighborList list;
+  list.offsets = View<int*>("millsim::neighbor_offsets", particles + 1);
+  list.partner = View<int*>("millsim::neighbor_partner", slots);
+  list.partner_id = View<int*>("millsim::neighbor_partner_id", slots);
+  list.spring = View<Real* [3]>("millsim::neighbor_spring", slots);
+  list.touching = View<int*>("millsim::neighbor_touching", slots);
+  return list;
+}
+
+}  // namespace
+
+ContactSearch::ContactSearch(const CellGrid& grid, Real skin, std::size_t particle_count)
+    : grid_(grid),
+      skin_(skin),
+      reference_position_("millsim::reference_position", particle_count),
+      keys_("millsim::cell_keys", particle_count),
+      permutation_("millsim::permutation", particle_count),
+      cell_start_("millsim::cell_start", static_cast<std::size_t>(grid.cell_count()) + 1),
+      current_(allocate_list(particle_count, 0)),
+      previous_(allocate_list(particle_count, 0)),
+      scratch_vector_("millsim::scratch_vector", particle_count),
+      scratch_scalar_("millsim::scratch_scalar", particle_count),
+      scratch_int_("millsim::scratch_int", particle_count)
+{
+  if (particle_count >= (std::size_t(1) << 31)) throw std::length_error("more than 2^31 particles");
+  // Force the first call to rebuild: references far away.
+  Kokkos::deep_copy(reference_position_, Real(1e300));
+}
+
+bool ContactSearch::needs_rebuild(const ParticleState& state) const
+{
+  const auto x = state.position;
+  const auto x0 = reference_position_;
+  const Real limit = 0.25 * skin_ * skin_;  // (skin/2)²
+  int moved = 0;
+  Kokkos::parallel_reduce(
+      "millsim::displacement_check", range(state.size()),
+      KOKKOS_LAMBDA(const int i, int& any) {
+        const Real dx = x(i, 0) - x0(i, 0), dy = x(i, 1) - x0(i, 1), dz = x(i, 2) - x0(i, 2);
+        if (!(dx * dx + dy * dy + dz * dz <= limit)) any = 1;
+      },
+      Kokkos::Max<int>(moved));
+  return moved > 0;  // Max's identity is the smallest int
+}
+
+int ContactSearch::rebuild(ParticleState& state, WallHistory& walls)
+{
+  ++rebuilds_;
+  const int n = static_cast<int>(state.size());
+  const CellIndexer indexer(grid_);
+  const auto x = state.position;
+  const auto keys = keys_;
+
+  // 1. Key = cell << 32 | index: a total order, so the sort (and with it every
+  //    later result) is the same on any thread count or backend.
+  int outside = 0;
+  Kokkos::parallel_reduce(
+      "millsim::cell_keys", range(n),
+      KOKKOS_LAMBDA(const int i, int& count) {
+        bool out = false;
+        const int ix = indexer.axis(x(i, 0), indexer.lower0, indexer.nx, out);
+        const int iy = indexer.axis(x(i, 1), indexer.lower1, indexer.ny, out);
+        const int iz = indexer.axis(x(i, 2), indexer.lower2, indexer.nz, out);
+        if (out) ++count;
+        keys(i) = (static_cast<std::uint64_t>(indexer.cell(ix, iy, iz)) << 32) | static_cast<std::uint64_t>(i);
+      },
+      outside);
+  Kokkos::sort(keys_);
+  const auto permutation = permutation_;
+  Kokkos::parallel_for(
+      "millsim::permutation", range(n), KOKKOS_LAMBDA(const int i) { permutation(i) = static_cast<int>(keys(i) & 0xffffffffu); });
+
+  // 2. Reorder every per-particle field.
+  permute_rows(state.position, scratch_vector_, permutation);
+  permute_rows(state.velocity, scratch_vector_, permutation);
+  permute_rows(state.angular_velocity, scratch_vector_, permutation);
+  permute_rows(state.force, scratch_vector_, permutation);
+  permute_rows(state.torque, scratch_vector_, permutation);
+  permute_scalars(state.radius, scratch_scalar_, permutation);
+  permute_scalars(state.mass, scratch_scalar_, permutation);
+  permute_scalars(state.inertia, scratch_scalar_, permutation);
+  permute_scalars(state.stiffness_factor, scratch_scalar_, permutation);
+  permute_scalars(state.material, scratch_int_, permutation);
+  permute_scalars(state.id, scratch_int_, permutation);
+  if (walls.spring.extent(1) > 0) {
+    const std::size_t w = walls.spring.extent(1);
+    View<Real** [3]> spring("millsim::wall_spring", n, w);
+    View<int**> touching("millsim::wall_touching", n, w);
+    const auto old_spring = walls.spring;
+    const auto old_touching = walls.touching;
+    Kokkos::parallel_for(
+        "millsim::permute_wall_history", range(n), KOKKOS_LAMBDA(const int i) {
+          const int from = permutation(i);
+          for (std::size_t k = 0; k < w; ++k) {
+            touching(i, k) = old_touching(from, k);
+            for (int d = 0; d < 3; ++d) spring(i, k, d) = old_spring(from, k, d);
+          }
+        });
+    walls.spring = spring;
+    walls.touching = touching;
+  }
+
+  // 3. Cell ranges: particles of cell c are cell_start(c) .. cell_start(c+1)-1,
+  //    found by binary search in the sorted keys (empty cells give empty ranges).
+  const auto cell_start = cell_start_;
+  const int cells = grid_.cell_count();
+  Kokkos::parallel_for(
+      "millsim::cell_start", Kokkos::RangePolicy<ExecutionSpace>(0, cells + 1), KOKKOS_LAMBDA(const int c) {
+        int lo = 0, hi = n;  // first i with cell(i) >= c
+        while (lo < hi) {
+          const int mid = lo + (hi - lo) / 2;
+          if (static_cast<int>(keys(mid) >> 32) < c)
+            lo = mid + 1;
+          else
+            hi = mid;
+        }
+        cell_start(c) = lo;
+      });
+
+  // 4. Neighbour list: count, prefix sum, fill.
+  std::swap(previous_, current_);
+  const Real skin = skin_;
+  const auto radius = state.radius;
+  const auto id = state.id;
+  View<int*> counts("millsim::neighbor_counts", n + 1);
+  const NeighborCandidates for_each_candidate{indexer, x, radius, cell_start, skin};
+  Kokkos::parallel_for(
+      "millsim::neighbor_count", range(n), KOKKOS_LAMBDA(const int i) {
+        int count = 0;
+        for_each_candidate(i, [&](int) { ++count; });
+        counts(i) = count;
+      });
+  int total = 0;
+  Kokkos::parallel_scan(
+      "millsim::neighbor_offsets", Kokkos::RangePolicy<ExecutionSpace>(0, n + 1),
+      KOKKOS_LAMBDA(const int i, int& sum, const bool final) {
+        const int c = i < n ? counts(i) : 0;
+        if (final) counts(i) = sum;
+        sum += c;
+      },
+      total);
+  if (current_.partner.extent(0) < static_cast<std::size_t>(total)) {
+    // Grow with 20% headroom so a slowly densifying bed does not reallocate on
+    // every rebuild.
+    const std::size_t slots = static_cast<std::size_t>(total * 1.2) + 16;
+    NeighborList fresh = allocate_list(n, slots);
+    current_ = fresh;
+  }
+  Kokkos::deep_copy(current_.offsets, counts);
+  const NeighborList list = current_;
+  const NeighborList old = previous_;
+  const bool has_history = old.partner.extent(0) > 0;
+  Kokkos::parallel_for(
+      "millsim::neighbor_fill", range(n), KOKKOS_LAMBDA(const int i) {
+        int s = list.offsets(i);
+        const int from = permutation(i);
+        for_each_candidate(i, [&](int j) {
+          list.partner(s) = j;
+          list.partner_id(s) = id(j);
+          Real spring[3] = {0, 0, 0};
+          int touching = 0;
+          if (has_history) {
+            for (int o = old.offsets(from); o < old.offsets(from + 1); ++o) {
+              if (old.partner_id(o) == id(j)) {
+                for (int d = 0; d < 3; ++d) spring[d] = old.spring(o, d);
+                touching = old.touching(o);
+                break;
+              }
+            }
+          }
+          for (int d = 0; d < 3; ++d) list.spring(s, d) = spring[d];
+          list.touching(s) = touching;
+          ++s;
+        });
+      });
+
+  Kokkos::deep_copy(reference_position_, state.position);
+  return outside;
+}
+
+}  // namespace millsim

@@ -1,0 +1,105 @@
+#pragma once
+// The linear contact law of the paper (Sec. 3.1): spring f = k·δ and dashpot
+// f = c·δ̇ in the normal direction, a linear tangential spring with history
+// capped by Coulomb friction, and constant-torque rolling resistance.
+//
+// Conventions: n is the unit normal pointing from the partner (particle j or
+// the wall) to particle i; δ > 0 is the overlap; the returned force and
+// torques act on particle i. The contact ends when δ returns to zero, and the
+// normal force is not clipped, so it can turn slightly attractive near the end
+// of a damped contact; this is the case for which the closed forms of
+// Kruggel-Emden et al. (2007) hold (VALIDATION.md §1), and what LAMMPS'
+// gran/hooke/history and LIGGGHTS' hooke/stiffness do.
+
+#include "vector_math.hpp"
+
+namespace millsim {
+
+struct ContactParameters {
+  Real normal_stiffness;      // k_n, N/m
+  Real normal_damping_ratio;  // ζ_n, fraction of critical damping 2√(k_n m*)
+  Real tangential_stiffness;  // k_t, N/m
+  Real tangential_damping_ratio;  // ζ_t, fraction of 2√(k_t m*)
+  Real sliding_friction;      // μ_s
+  Real rolling_friction;      // μ_r, torque μ_r·R*·F_n
+};
+
+struct ContactGeometry {
+  Vec3 normal;               // n, unit, partner → i
+  Real overlap;              // δ, m
+  Real effective_mass;       // m*, kg
+  Real effective_radius;     // R*, m (the lever arm of rolling resistance)
+  Real effective_inertia;    // I*, kg·m² (for limiting rolling resistance)
+  Real radius_i, radius_j;   // contact-point lever arms, m (radius_j = 0 for a wall)
+};
+
+struct ContactResult {
+  Vec3 force;              // on i, N
+  Vec3 torque;             // on i, N·m (tangential force and rolling resistance)
+  Real normal_force;       // signed magnitude k·δ + c·δ̇, N (negative: attractive)
+  Real normal_velocity;    // v_c·n, m/s (negative while approaching)
+  bool sliding;            // the Coulomb limit was reached
+};
+
+// One evaluation of the law. `spring` is the tangential spring displacement
+// (m, global frame) carried from step to step; it is rotated onto the current
+// tangent plane, advanced by v_t·dt, and reset to the Coulomb limit when the
+// contact slides (Cundall & Strack 1979).
+KOKKOS_INLINE_FUNCTION ContactResult linear_contact(const ContactParameters& p, const ContactGeometry& g, const Vec3& v_i,
+                                                    const Vec3& w_i, const Vec3& v_j, const Vec3& w_j, Real dt, Vec3& spring)
+{
+  const Vec3 n = g.normal;
+  // Velocity of i's surface relative to j's surface at the contact point.
+  const Vec3 v_contact = (v_i - v_j) - cross(g.radius_i * w_i + g.radius_j * w_j, n);
+  const Real v_n = dot(v_contact, n);
+  const Vec3 v_t = v_contact - v_n * n;
+
+  // Normal: F = k δ + c δ̇ with δ̇ = −v_n.
+  const Real sqrt_m = math::sqrt(g.effective_mass);
+  const Real c_n = 2 * p.normal_damping_ratio * math::sqrt(p.normal_stiffness) * sqrt_m;
+  const Real f_n = p.normal_stiffness * g.overlap - c_n * v_n;
+
+  // Tangential spring, kept in the tangent plane with its length preserved.
+  const Real old_length = norm(spring);
+  spring = spring - dot(spring, n) * n;
+  const Real new_length = norm(spring);
+  if (new_length > 0) spring = (old_length / new_length) * spring;
+  spring = spring + dt * v_t;
+  const Real c_t = 2 * p.tangential_damping_ratio * math::sqrt(p.tangential_stiffness) * sqrt_m;
+  Vec3 f_t = -p.tangential_stiffness * spring - c_t * v_t;
+  const Real f_t_limit = p.sliding_friction * (f_n > 0 ? f_n : Real(0));
+  const Real f_t_size = norm(f_t);
+  bool sliding = false;
+  if (f_t_size > f_t_limit) {
+    sliding = true;
+    f_t = f_t_size > 0 ? (f_t_limit / f_t_size) * f_t : f_t;
+    // The spring that gives exactly the limiting force (LAMMPS' choice).
+    spring = p.tangential_stiffness > 0 ? (-Real(1) / p.tangential_stiffness) * (f_t + c_t * v_t) : Vec3{0, 0, 0};
+  }
+
+  // Torque of the tangential force about i's centre (contact point at −r_i n).
+  Vec3 torque = cross(-g.radius_i * n, f_t);
+
+  // Rolling resistance: constant torque μ_r R* |F_n| against the relative
+  // rolling rotation, limited so that one step cannot reverse it (otherwise the
+  // torque flips sign every step around ω_rel = 0).
+  const Vec3 w_rel = w_i - w_j;
+  const Vec3 w_roll = w_rel - dot(w_rel, n) * n;
+  const Real w_roll_size = norm(w_roll);
+  if (p.rolling_friction > 0 && w_roll_size > 0) {
+    Real m_r = p.rolling_friction * g.effective_radius * (f_n > 0 ? f_n : Real(0));
+    const Real m_stop = g.effective_inertia * w_roll_size / dt;
+    if (m_r > m_stop) m_r = m_stop;
+    torque = torque - (m_r / w_roll_size) * w_roll;
+  }
+
+  ContactResult r;
+  r.force = f_n * n + f_t;
+  r.torque = torque;
+  r.normal_force = f_n;
+  r.normal_velocity = v_n;
+  r.sliding = sliding;
+  return r;
+}
+
+}  // namespace millsim

@@ -1,0 +1,20 @@
+#pragma once
+// Host → device copies of the DEM's constant tables, and device → host copies
+// of its counters.
+
+#include "kernels/contact_forces.hpp"
+#include "solver/scene/scene.hpp"
+
+#include <vector>
+
+namespace millsim::coupling {
+
+MaterialPairTable upload_material_pairs(const scene::Scene& scene);
+
+// The scene's plane and cylinder walls, plus the six faces of the domain when
+// domain.wall_material is set. Names in the same order.
+View<AnalyticWall*> upload_walls(const scene::Scene& scene, std::vector<std::string>& names);
+
+std::vector<long long> download_counts(const View<long long*>& counts);
+
+}  // namespace millsim::coupling
