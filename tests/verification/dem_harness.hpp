@@ -1,0 +1,139 @@
+#pragma once
+// A few particles and walls stepped with the production kernels (contact
+// search, contact forces, velocity Verlet), for tests against closed forms.
+
+#include "kernels/contact_forces.hpp"
+#include "kernels/motion_integration.hpp"
+#include "solver/coupling/dem_tables.hpp"
+#include "solver/coupling/particle_transfer.hpp"
+
+#include <cmath>
+#include <vector>
+
+namespace millsim::testing {
+
+// ζ for a restitution coefficient e (VALIDATION.md §1).
+inline double damping_ratio_for(double e)
+{
+  if (e >= 1) return 0;
+  const double l = std::log(e);
+  return -l / std::sqrt(M_PI * M_PI + l * l);
+}
+
+inline AnalyticWall plane_wall(Vec3 point, Vec3 normal, double stiffness)
+{
+  AnalyticWall w{};
+  w.shape = WallShape::plane;
+  w.point = point;
+  w.direction = normal;
+  w.material = 0;
+  // Rigid-wall limit of the series spring: with the particle's factor s = 2k
+  // and the wall's s_w = 2k, the contact stiffness is k.
+  w.stiffness_constant = 2 * stiffness;
+  return w;
+}
+
+class DemHarness {
+public:
+  // One material; `stiffness` is the normal stiffness of a contact between
+  // two of these particles, and of a particle with a wall.
+  DemHarness(const coupling::InitialParticles& particles, double stiffness, const MaterialPair& pair, const std::vector<AnalyticWall>& walls,
+             Real lower = -1, Real upper = 1)
+      : state_(upload(particles, stiffness)), search_(grid(particles, lower, upper), max_radius(particles) * 0.3, particles.radius.size())
+  {
+    pairs_ = MaterialPairTable("test::pairs", 1, 1);
+    auto host_pairs = Kokkos::create_mirror_view(pairs_);
+    host_pairs(0, 0) = pair;
+    Kokkos::deep_copy(pairs_, host_pairs);
+    walls_ = View<AnalyticWall*>("test::walls", walls.size());
+    auto host_walls = Kokkos::create_mirror_view(walls_);
+    for (std::size_t k = 0; k < walls.size(); ++k) host_walls(k) = walls[k];
+    Kokkos::deep_copy(walls_, host_walls);
+    history_.spring = View<Real** [3]>("test::wall_spring", particles.radius.size(), walls.size());
+    history_.touching = View<int**>("test::wall_touching", particles.radius.size(), walls.size());
+    spectrum_.lowest_energy = 1e-15;
+    spectrum_.bins_per_decade = 10;
+    spectrum_.counts = View<long long*>("test::spectrum", 160);
+    forces(0);
+  }
+
+  void step(Real dt, const Vector3& gravity = {0, 0, 0})
+  {
+    half_kick(state_, gravity, dt);
+    drift(state_, dt);
+    forces(dt);
+    half_kick(state_, gravity, dt);
+  }
+
+  // Host copies, indexed by particle id.
+  std::vector<Vec3> by_id(const View<Real* [3]>& field) const
+  {
+    auto host = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), field);
+    auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state_.id);
+    std::vector<Vec3> out(host.extent(0));
+    for (std::size_t i = 0; i < out.size(); ++i) out[id(i)] = {host(i, 0), host(i, 1), host(i, 2)};
+    return out;
+  }
+  std::vector<Vec3> positions() const { return by_id(state_.position); }
+  std::vector<Vec3> velocities() const { return by_id(state_.velocity); }
+  std::vector<Vec3> angular_velocities() const { return by_id(state_.angular_velocity); }
+  std::vector<Vec3> forces_by_id() const { return by_id(state_.force); }
+  const ContactSummary& last_pairs() const { return pairs_summary_; }
+  const ContactSummary& last_walls() const { return walls_summary_; }
+  ParticleState& state() { return state_; }
+  long long collisions() const
+  {
+    long long total = 0;
+    for (long long c : coupling::download_counts(spectrum_.counts)) total += c;
+    return total;
+  }
+
+private:
+  static ParticleState upload(coupling::InitialParticles p, double stiffness)
+  {
+    p.stiffness_factor.assign(p.radius.size(), 2 * stiffness);  // series of two equal springs: k
+    return coupling::upload_particles(p);
+  }
+  static Real max_radius(const coupling::InitialParticles& p)
+  {
+    Real r = 0;
+    for (double x : p.radius) r = std::max(r, x);
+    return r;
+  }
+  static CellGrid grid(const coupling::InitialParticles& p, Real lower, Real upper)
+  {
+    const Real lo[3] = {lower, lower, lower}, hi[3] = {upper, upper, upper};
+    return make_cell_grid(lo, hi, 2.6 * max_radius(p), p.radius.size());
+  }
+  void forces(Real dt)
+  {
+    if (search_.needs_rebuild(state_)) search_.rebuild(state_, history_);
+    pairs_summary_ = particle_contact_forces(state_, search_.list(), pairs_, dt, spectrum_);
+    if (walls_.extent(0) > 0) walls_summary_ = wall_contact_forces(state_, history_, walls_, pairs_, dt);
+  }
+
+  ParticleState state_;
+  ContactSearch search_;
+  MaterialPairTable pairs_;
+  View<AnalyticWall*> walls_;
+  WallHistory history_;
+  CollisionSpectrum spectrum_;
+  ContactSummary pairs_summary_, walls_summary_;
+};
+
+inline coupling::InitialParticles spheres(const std::vector<Vec3>& x, const std::vector<Vec3>& v, double radius, double density)
+{
+  coupling::InitialParticles p;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    p.position.push_back({x[i].x, x[i].y, x[i].z});
+    p.velocity.push_back({v[i].x, v[i].y, v[i].z});
+    p.radius.push_back(radius);
+    p.density.push_back(density);
+    p.material.push_back(0);
+  }
+  return p;
+}
+
+inline MaterialPair frictionless(double damping_ratio) { return {damping_ratio, 2.0 / 7.0, 0.0, 0.0, 0.0}; }
+
+}  // namespace millsim::testing
