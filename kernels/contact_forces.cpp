@@ -82,13 +82,19 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
         for (int s = offsets(i); s < offsets(i + 1); ++s) {
           const int j = partner(s);
           const Vec3 d = x_i - row(x, j);
-          const Real distance = norm(d);
-          const Real overlap = radius(i) + radius(j) - distance;
-          if (!(overlap > 0) || distance == 0) {
-            touching(s) = 0;
-            for (int k = 0; k < 3; ++k) spring(s, k) = 0;
+          const Real reach = radius(i) + radius(j);
+          const Real distance2 = dot(d, d);
+          // Most listed pairs are within the skin but apart: decide on the
+          // squared distance, and touch their history only if they were in contact.
+          if (!(distance2 < reach * reach) || distance2 == 0) {
+            if (touching(s)) {
+              touching(s) = 0;
+              for (int k = 0; k < 3; ++k) spring(s, k) = 0;
+            }
             continue;
           }
+          const Real distance = math::sqrt(distance2);
+          const Real overlap = reach - distance;
           ContactGeometry g;
           g.normal = (1 / distance) * d;
           g.overlap = overlap;

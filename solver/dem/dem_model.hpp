@@ -34,12 +34,13 @@ public:
   const std::vector<std::string>& wall_names() const { return wall_names_; }
 
 private:
+  // Declared before walls_device_: the constructor fills it while uploading them.
+  std::vector<std::string> wall_names_;
   ContactSearch search_;
   MaterialPairTable pairs_;
   View<AnalyticWall*> walls_device_;
   WallHistory wall_history_;
   CollisionSpectrum spectrum_;
-  std::vector<std::string> wall_names_;
   Real max_overlap_ratio_;
   scene::Box domain_;
   ContactSummary particles_, walls_;

@@ -181,7 +181,10 @@ Insertion insert_particles(const scene::Scene& s)
   for (std::size_t i = 0; i < diameters.size(); ++i) {
     const double r = 0.5 * diameters[i];
     p.position.push_back(sites[i]);
-    p.velocity.push_back(block.initial_velocity);
+    Vector3 v = block.initial_velocity;
+    if (block.velocity_spread > 0)
+      for (double& c : v) c += block.velocity_spread * (2 * random.uniform() - 1);
+    p.velocity.push_back(v);
     p.radius.push_back(r);
     p.density.push_back(density);
     p.material.push_back(block.material);

@@ -238,6 +238,7 @@ private:
       block.mass = r.real("particles.mass");
     }
     block.initial_velocity = r.vector3("particles.initial_velocity");
+    block.velocity_spread = r.real("particles.velocity_spread");
 
     Region& region = block.region;
     region.cylinder = r.text("particles.region.shape") == "cylinder";

@@ -95,6 +95,7 @@ struct ParticleBlock {
   std::optional<std::int64_t> count;
   std::optional<double> mass;  // kg
   Vector3 initial_velocity;    // m/s
+  double velocity_spread;      // m/s, half-width of the uniform random components
   Region region;
   std::vector<SizeComponent> sizes;
   double smallest_diameter() const;

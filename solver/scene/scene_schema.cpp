@@ -188,6 +188,9 @@ const std::vector<KeySpec>& scene_keys()
       optional_integer("particles.count", "-", closed(1, 1e8), "Number of spheres. Give this or mass."),
       optional_real("particles.mass", "kg", positive(), "Total mass of the spheres (paper: 8.93 kg water case). Give this or count."),
       vector3("particles.initial_velocity", "m/s", {0, 0, 0}, "Velocity every sphere starts with."),
+      real("particles.velocity_spread", "m/s", 0.0, non_negative(),
+           "Random velocity added to each sphere: every component uniform in [−spread, spread] (seeded), e.g. to start "
+           "an agitated bed."),
       choice("particles.region.shape", {"box", "cylinder"}, "box: lower and upper; cylinder: base_center, height, outer_radius, inner_radius."),
       optional_vector3("particles.region.lower", "m", "Box: lower corner."),
       optional_vector3("particles.region.upper", "m", "Box: upper corner."),
