@@ -10,3 +10,8 @@ function(millsim_benchmark name)
 endfunction()
 
 millsim_benchmark(bench_motion_integration motion_integration_bench.cpp)
+millsim_benchmark(bench_contact contact_bench.cpp)
+
+add_executable(time_step_study accuracy/time_step_study.cpp)
+target_link_libraries(time_step_study PRIVATE millsim_solver millsim_warnings)
+target_include_directories(time_step_study PRIVATE ${PROJECT_SOURCE_DIR})

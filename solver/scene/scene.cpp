@@ -345,17 +345,20 @@ private:
       scene_.time_step = r.real("simulation.time_step_factor") * std::sqrt(2.0) * scene_.smallest_mass_stiffness_time();
     } else {
       scene_.time_step = r.real("simulation.time_step");
-      if (can_derive && !std::get<bool>(r.values.at("simulation.force_time_step").value)) {
-        double zeta = 0;
-        for (const auto& row : scene_.pairs)
-          for (const auto& p : row) zeta = std::max(zeta, p.damping_ratio);
-        const double limit = 2 * scene_.smallest_mass_stiffness_time() * (std::sqrt(1 + zeta * zeta) - zeta);
-        if (scene_.time_step > limit)
-          fail("simulation.time_step", "expected at most " + format_value(limit) +
-                                           " s, the stability limit of the stiffest contact; set simulation.force_time_step = true to run anyway");
-      }
     }
     const std::string step_key = given ? "simulation.time_step" : "simulation.time_step_factor";
+    if (can_derive && !std::get<bool>(r.values.at("simulation.force_time_step").value)) {
+      double zeta = 0;
+      for (const auto& row : scene_.pairs)
+        for (const auto& p : row) zeta = std::max(zeta, p.damping_ratio);
+      const double limit = 2 * scene_.smallest_mass_stiffness_time() * (std::sqrt(1 + zeta * zeta) - zeta);
+      if (scene_.time_step > limit) {
+        fail(step_key, "expected a time step of at most " + format_value(limit) + " s (time_step_factor " +
+                           format_value(limit / (std::sqrt(2.0) * scene_.smallest_mass_stiffness_time())) +
+                           "), the stability limit of the stiffest contact; set simulation.force_time_step = true to run anyway");
+        return;
+      }
+    }
     if (scene_.time_step > scene_.end_time)
       fail(step_key, "expected a time step of at most simulation.end_time (" + format_value(scene_.end_time) + " s)");
     else if (scene_.output_interval < scene_.time_step)

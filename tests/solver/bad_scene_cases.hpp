@@ -108,6 +108,8 @@ inline std::vector<BadSceneCase> bad_scene_cases()
       {"NotANumberTimeStep", edit("time_step = 1e-6", "time_step = nan"), {}, "simulation.time_step", "expected a finite number > 0", 3},
       {"TimeStepAboveTheStabilityLimit", edit("time_step = 1e-6", "time_step = 1e-4"), {}, "simulation.time_step",
        "the stability limit of the stiffest contact; set simulation.force_time_step = true", 3},
+      {"TimeStepFactorAboveTheStabilityLimit", edit("time_step = 1e-6", "time_step_factor = 1.0"), {}, "simulation.time_step_factor",
+       "the stability limit of the stiffest contact", 3},
       {"TimeStepAndTimeStepFactor", edit("time_step = 1e-6\n", "time_step = 1e-6\ntime_step_factor = 0.2\n"), {},
        "simulation.time_step_factor", "either simulation.time_step or simulation.time_step_factor", 4},
       {"TimeStepLongerThanTheRun", edit("time_step = 1e-6", "time_step = 0.1\nforce_time_step = true"), {}, "simulation.time_step",
