@@ -57,14 +57,18 @@ for r in bed:
     lines.append(f"| {r['time_step_factor']} | {r['exit_status']} | {r['cause']} | {r['wall_time_s']} | "
                  f"{r['final_coordination_number']} | {r['final_kinetic_energy_J']} |")
 lines += ["", "## Reading it", "",
-          "- The restitution error of one impact stays below 0.5% only for c_t ≲ 0.05 (about 60 steps per",
-          "  contact); at the common DEM choice c_t = 0.2 it is a few per cent, mostly from where in a step",
-          "  the contact starts and ends. The contact time is systematically short by ≈ 0.1·c_t.",
-          "- A given step above the single-contact stability limit (c_t > 0.874 at ζ = 0.5) is refused with",
-          "  exit 2 unless `force_time_step = true`. In a dense bed a bead is held by several contacts at",
-          "  once, so the practical limit is lower; the runs that go unstable are stopped by the run-time",
-          "  detectors (exit 3: overlap above `contact.max_overlap_ratio`, runaway speed, particles leaving",
-          "  the domain) rather than printing a wrong result.",
-          "- Cost falls as 1/c_t. The scenes use c_t = 0.2 (demo) as the usual compromise; use ≤ 0.05 where",
-          "  collision energies (the spectrum) must be accurate to a per cent."]
+          "- The restitution error of one impact stays below 1% only for c_t ≲ 0.05 (about 60 steps per",
+          "  contact); the verification tests' 0.5% needs c_t ≈ 0.002 (they use 2000 steps per contact). At",
+          "  the common DEM choice c_t = 0.2 it is a few per cent, mostly from where in a step the contact",
+          "  starts and ends. The contact time is systematically short by ≈ 0.1·c_t.",
+          "- A step above the single-contact stability limit (c_t > 0.874 at ζ = 0.5) is refused with exit 2",
+          "  unless `force_time_step = true`. Forced far beyond it (c_t ≥ 1.2 here) the bed blows up and the",
+          "  overlap detector stops the run (exit 3) within a few steps.",
+          "- Between c_t ≈ 0.6 and the limit the bed still settles and its energy follows the reference to",
+          "  about 1.5%, but the contact statistics do not: the instantaneous coordination number drops",
+          "  (1.5 at c_t = 0.8 against 3.0 at c_t = 0.05) because beads held by several contacts at once",
+          "  rattle. No detector catches this; the single-contact limit is the only guard. Use c_t ≤ 0.4 for",
+          "  dense beds (coordination within 5%), ≤ 0.05 where collision energies (the spectrum) must be",
+          "  accurate to a per cent. Cost falls as 1/c_t; the demo uses c_t = 0.2.",
+          "- Wall times were measured while other work shared the 2 cores; read the trend, not the values."]
 (out / "time-step-study.md").write_text("\n".join(lines) + "\n")
