@@ -19,16 +19,16 @@ CellGrid make_cell_grid(const Real lower[3], const Real upper[3], Real min_cell_
     if (cells <= max_cells) break;
     size *= 1.1;
   }
+  // dims cells of size ≥ `size` per axis; then one cell size, the largest
+  // L/dims, so the cells cover every axis completely (recomputing dims from
+  // the stretched size could round one cell away).
   grid.cell_size = size;
   for (int d = 0; d < 3; ++d) {
     grid.lower[d] = lower[d];
     grid.dims[d] = std::max(1, static_cast<int>(std::floor((upper[d] - lower[d]) / size)));
+    // 1e-12 relative: dims·cell_size ≥ L despite the rounding of L/dims.
+    grid.cell_size = std::max(grid.cell_size, (upper[d] - lower[d]) / grid.dims[d] * (1 + 1e-12));
   }
-  // With floor() the cells are at least `size` wide: stretch them to the domain.
-  Real stretched = size;
-  for (int d = 0; d < 3; ++d) stretched = std::max(stretched, (upper[d] - lower[d]) / grid.dims[d]);
-  grid.cell_size = stretched;
-  for (int d = 0; d < 3; ++d) grid.dims[d] = std::max(1, static_cast<int>(std::floor((upper[d] - lower[d]) / stretched)));
   return grid;
 }
 

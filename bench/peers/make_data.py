@@ -56,20 +56,26 @@ def main():
     with open(os.path.join(a.run_dir, "scene.toml"), "rb") as f:
         scene = tomllib.load(f)
     contact = scene["contact"]
-    bead = scene["materials"][scene["particles"]["material"]]
-    wall = scene["materials"][scene["domain"]["wall_material"]]
-    # One law for every contact is what the peers can express (per type pair
-    # they could differ, but millsim's mixing rule is not reproduced here).
-    for key in ("damping_ratio", "sliding_friction", "rolling_friction"):
-        if bead[key] != wall[key]:
-            fail(f"bead and wall {key} differ ({bead[key]} vs {wall[key]}); not supported")
-    if bead["rolling_friction"] != 0 or contact["tangential_damping_ratio"] != 0:
+    mats = scene["materials"]
+    bead_name = scene["particles"]["material"]
+    wall_name = scene["domain"]["wall_material"]
+
+    def pair(a, b):
+        # millsim's rule: the mean of the two materials' values, unless a
+        # [pairs.NAME] table names this pair.
+        keys = ("sliding_friction", "rolling_friction", "damping_ratio")
+        values = {k: 0.5 * (float(mats[a][k]) + float(mats[b][k])) for k in keys}
+        for table in scene.get("pairs", {}).values():
+            if sorted(table.get("materials", [])) == sorted([a, b]):
+                values.update({k: float(table[k]) for k in keys if k in table})
+        return values
+
+    pp = pair(bead_name, bead_name)
+    pw = pair(bead_name, wall_name)
+    if pp["rolling_friction"] != 0 or pw["rolling_friction"] != 0 or contact["tangential_damping_ratio"] != 0:
         fail("rolling friction and tangential damping must be 0 for this comparison")
-    if contact.get("stiffness_scale", 1.0) != 1.0:
-        fail("stiffness_scale must be 1")
     kn = float(contact["normal_stiffness"])
     kt = kn * float(contact["tangential_stiffness_ratio"])
-    zeta = float(bead["damping_ratio"])
     lower = [float(c) for c in scene["domain"]["lower"]]
     upper = [float(c) for c in scene["domain"]["upper"]]
     gvec = [float(c) for c in scene["simulation"]["gravity"]]
@@ -108,10 +114,12 @@ def main():
         "dt": float(scene["simulation"]["time_step"]),
         "kn": kn,
         "kt": kt,
-        "mu": float(bead["sliding_friction"]),
-        "zeta": zeta,
-        "gamman_pair": 2.0 * zeta * math.sqrt(kn / meff_mean),
-        "gamman_wall": 2.0 * zeta * math.sqrt(kn / m_mean),
+        "mu_pair": pp["sliding_friction"],
+        "mu_wall": pw["sliding_friction"],
+        "zeta_pair": pp["damping_ratio"],
+        "zeta_wall": pw["damping_ratio"],
+        "gamman_pair": 2.0 * pp["damping_ratio"] * math.sqrt(kn / meff_mean),
+        "gamman_wall": 2.0 * pw["damping_ratio"] * math.sqrt(kn / m_mean),
         # millsim's neighbour skin: skin_ratio times the largest radius
         "skin": float(contact["skin_ratio"]) * float(r.max()),
         "gravity": gmag,

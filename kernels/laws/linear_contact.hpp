@@ -55,24 +55,28 @@ KOKKOS_INLINE_FUNCTION ContactResult linear_contact(const ContactParameters& p, 
   const Vec3 v_t = v_contact - v_n * n;
 
   // Normal: F = k δ + c δ̇ with δ̇ = −v_n.
-  const Real sqrt_m = math::sqrt(g.effective_mass);
-  const Real c_n = 2 * p.normal_damping_ratio * math::sqrt(p.normal_stiffness) * sqrt_m;
+  const Real c_n = 2 * p.normal_damping_ratio * math::sqrt(p.normal_stiffness * g.effective_mass);
   const Real f_n = p.normal_stiffness * g.overlap - c_n * v_n;
 
-  // Tangential spring, kept in the tangent plane with its length preserved.
-  const Real old_length = norm(spring);
-  spring = spring - dot(spring, n) * n;
-  const Real new_length = norm(spring);
-  if (new_length > 0) spring = (old_length / new_length) * spring;
+  // Tangential spring, kept in the tangent plane with its length preserved
+  // (one square root: the ratio of the squared lengths).
+  const Real old_length2 = dot(spring, spring);
+  if (old_length2 > 0) {
+    spring = spring - dot(spring, n) * n;
+    const Real new_length2 = dot(spring, spring);
+    if (new_length2 > 0) spring = math::sqrt(old_length2 / new_length2) * spring;
+  }
   spring = spring + dt * v_t;
-  const Real c_t = 2 * p.tangential_damping_ratio * math::sqrt(p.tangential_stiffness) * sqrt_m;
+  const Real c_t = p.tangential_damping_ratio > 0
+                       ? 2 * p.tangential_damping_ratio * math::sqrt(p.tangential_stiffness * g.effective_mass)
+                       : Real(0);
   Vec3 f_t = -p.tangential_stiffness * spring - c_t * v_t;
   const Real f_t_limit = p.sliding_friction * (f_n > 0 ? f_n : Real(0));
-  const Real f_t_size = norm(f_t);
+  const Real f_t_size2 = dot(f_t, f_t);
   bool sliding = false;
-  if (f_t_size > f_t_limit) {
+  if (f_t_size2 > f_t_limit * f_t_limit) {
     sliding = true;
-    f_t = f_t_size > 0 ? (f_t_limit / f_t_size) * f_t : f_t;
+    f_t = (f_t_limit / math::sqrt(f_t_size2)) * f_t;
     // The spring that gives exactly the limiting force (LAMMPS' choice).
     spring = p.tangential_stiffness > 0 ? (-Real(1) / p.tangential_stiffness) * (f_t + c_t * v_t) : Vec3{0, 0, 0};
   }

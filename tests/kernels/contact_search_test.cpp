@@ -1,0 +1,130 @@
+// Contact search against brute force: the cell grid covers the domain, the
+// neighbour list holds exactly the pairs within contact distance plus skin,
+// and spring histories follow their (particle, partner) pair through a
+// rebuild that reorders the particles.
+
+#include "kernels/contact_search.hpp"
+#include "solver/coupling/particle_transfer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <random>
+#include <set>
+
+namespace millsim {
+namespace {
+
+TEST(CellGrid, CoversTheDomainWithCellsNoSmallerThanAsked)
+{
+  std::mt19937_64 random(3);
+  std::uniform_real_distribution<double> length(0.01, 0.5), size(1e-3, 2e-2);
+  for (int trial = 0; trial < 2000; ++trial) {
+    const Real lower[3] = {-0.1, 0.0, 0.2};
+    const Real upper[3] = {lower[0] + length(random), lower[1] + length(random), lower[2] + length(random)};
+    const Real min_size = size(random);
+    const CellGrid g = make_cell_grid(lower, upper, min_size, 1000);
+    EXPECT_GE(g.cell_size, min_size);
+    for (int d = 0; d < 3; ++d) EXPECT_GE(g.dims[d] * g.cell_size, upper[d] - lower[d]) << "trial " << trial << " axis " << d;
+    EXPECT_LE(static_cast<double>(g.cell_count()), std::max(8.0 * 1000, 32768.0));
+  }
+}
+
+coupling::InitialParticles random_particles(int n, unsigned seed)
+{
+  std::mt19937_64 random(seed);
+  std::uniform_real_distribution<double> u(0.0, 0.02), r(0.5e-3, 1.5e-3);
+  coupling::InitialParticles p;
+  for (int i = 0; i < n; ++i) {
+    p.position.push_back({u(random), u(random), u(random)});
+    p.velocity.push_back({0, 0, 0});
+    p.radius.push_back(r(random));
+    p.density.push_back(1000);
+    p.material.push_back(0);
+  }
+  return p;
+}
+
+// Pairs (id_i, id_j) in the list, from the device.
+std::set<std::pair<int, int>> listed_pairs(const ParticleState& state, const NeighborList& list)
+{
+  auto offsets = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.offsets);
+  auto partner = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.partner);
+  auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state.id);
+  std::set<std::pair<int, int>> pairs;
+  for (std::size_t i = 0; i < state.size(); ++i)
+    for (int s = offsets(i); s < offsets(i + 1); ++s) pairs.insert({id(i), id(partner(s))});
+  return pairs;
+}
+
+TEST(ContactSearch, ListsExactlyThePairsWithinReachBothWays)
+{
+  const auto p = random_particles(600, 5);
+  ParticleState state = coupling::upload_particles(p);
+  const Real lower[3] = {0, 0, 0}, upper[3] = {0.02, 0.02, 0.02}, skin = 0.3e-3;
+  ContactSearch search(make_cell_grid(lower, upper, 2 * 1.5e-3 + skin, p.radius.size()), skin, p.radius.size());
+  WallHistory walls;
+  EXPECT_TRUE(search.needs_rebuild(state)) << "the first call always builds";
+  EXPECT_EQ(search.rebuild(state, walls), 0);
+  std::set<std::pair<int, int>> expected;
+  for (int i = 0; i < 600; ++i)
+    for (int j = 0; j < 600; ++j) {
+      if (i == j) continue;
+      double d2 = 0;
+      for (int k = 0; k < 3; ++k) d2 += (p.position[i][k] - p.position[j][k]) * (p.position[i][k] - p.position[j][k]);
+      const double reach = p.radius[i] + p.radius[j] + skin;
+      if (d2 < reach * reach) expected.insert({i, j});
+    }
+  EXPECT_GT(expected.size(), 100u) << "the test needs pairs";
+  EXPECT_EQ(listed_pairs(state, search.list()), expected);
+  EXPECT_FALSE(search.needs_rebuild(state)) << "nothing moved";
+}
+
+TEST(ContactSearch, SpringHistoryFollowsItsPairThroughARebuild)
+{
+  const auto p = random_particles(400, 9);
+  ParticleState state = coupling::upload_particles(p);
+  const Real lower[3] = {0, 0, 0}, upper[3] = {0.02, 0.02, 0.02}, skin = 0.6e-3;
+  ContactSearch search(make_cell_grid(lower, upper, 2 * 1.5e-3 + skin, p.radius.size()), skin, p.radius.size());
+  WallHistory walls;
+  search.rebuild(state, walls);
+  // Give every listed slot a spring value made from its pair's ids.
+  NeighborList list = search.list();
+  const auto id = state.id;
+  Kokkos::parallel_for(
+      "test::label_springs", range(state.size()), KOKKOS_LAMBDA(const int i) {
+        for (int s = list.offsets(i); s < list.offsets(i + 1); ++s) {
+          list.spring(s, 0) = id(i);
+          list.spring(s, 1) = list.partner_id(s);
+          list.spring(s, 2) = 1;
+          list.touching(s) = 1;
+        }
+      });
+  // Move every particle by less than half the skin along x (so every listed
+  // pair stays within reach), and force a rebuild by moving one far.
+  auto x = state.position;
+  Kokkos::parallel_for(
+      "test::shift", range(state.size()), KOKKOS_LAMBDA(const int i) { x(i, 0) += (i == 0 ? 0.6 : 0.2) * skin; });
+  ASSERT_TRUE(search.needs_rebuild(state));
+  search.rebuild(state, walls);
+  auto offsets = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), search.list().offsets);
+  auto partner = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), search.list().partner);
+  auto spring = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), search.list().spring);
+  auto ids = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state.id);
+  int carried = 0;
+  for (std::size_t i = 0; i < state.size(); ++i)
+    for (int s = offsets(i); s < offsets(i + 1); ++s) {
+      if (spring(s, 2) == 0) continue;  // a pair that came into reach: no history
+      ++carried;
+      EXPECT_EQ(spring(s, 0), ids(i));
+      EXPECT_EQ(spring(s, 1), ids(partner(s)));
+    }
+  EXPECT_GT(carried, 100);
+  auto first_id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state.id);
+  bool reordered = false;
+  for (std::size_t i = 0; i < state.size(); ++i) reordered = reordered || first_id(i) != static_cast<int>(i);
+  EXPECT_TRUE(reordered) << "the rebuild sorted the particles by cell";
+}
+
+}  // namespace
+}  // namespace millsim
