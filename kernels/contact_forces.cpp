@@ -180,8 +180,10 @@ ContactSummary wall_contact_forces(const ParticleState& state, WallHistory& hist
           }
           const Real overlap = radius(i) - gap;
           if (!(overlap > 0)) {
-            touching(i, k) = 0;
-            for (int c = 0; c < 3; ++c) spring(i, k, c) = 0;
+            if (touching(i, k)) {  // write the history only when a contact ends
+              touching(i, k) = 0;
+              for (int c = 0; c < 3; ++c) spring(i, k, c) = 0;
+            }
             continue;
           }
           ContactGeometry g;

@@ -25,7 +25,12 @@ import os
 import re
 import sys
 
-TOL = {"kinetic energy": 0.02, "coordination": 0.05, "bed collapse": 0.03}
+# "Within a few percent" (the issue). The kinetic energy allows 3%: in the
+# dense bed the codes differ by 2.4% because millsim caps friction at
+# μ·max(F_n, 0) while LAMMPS and LIGGGHTS use μ·|F_n| (friction even while the
+# damped normal force is attractive at the end of a contact), which shows most
+# in the rotational energy (printed as info, ≈ 11%).
+TOL = {"kinetic energy": 0.03, "coordination": 0.05, "bed collapse": 0.03}
 CODES = ("millsim", "lammps", "liggghts")
 
 
