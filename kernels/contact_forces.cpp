@@ -30,7 +30,11 @@ struct ContactSums {
 #endif
 };
 
-KOKKOS_INLINE_FUNCTION Vec3 row(const View<Real* [3]>& v, int i) { return {v(i, 0), v(i, 1), v(i, 2)}; }
+template <class ViewType>
+KOKKOS_INLINE_FUNCTION Vec3 row(const ViewType& v, int i)
+{
+  return {v(i, 0), v(i, 1), v(i, 2)};
+}
 
 KOKKOS_INLINE_FUNCTION ContactParameters law_parameters(const MaterialPair& m, Real normal_stiffness)
 {
@@ -75,14 +79,16 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
 
   ContactSums sums;
   Kokkos::parallel_reduce(
-      "millsim::particle_contact_forces", range(state.size()),
+      "millsim::particle_contact_forces", balanced_range(state.size()),
       KOKKOS_LAMBDA(const int i, ContactSums& acc) {
         const Vec3 x_i = row(x, i), v_i = row(v, i), w_i = row(w, i);
+        const Real r_i = x(i, 3);
         Vec3 f{0, 0, 0}, t{0, 0, 0};
         for (int s = offsets(i); s < offsets(i + 1); ++s) {
           const int j = partner(s);
+          // Position and radius of the partner come in one 32-byte row.
           const Vec3 d = x_i - row(x, j);
-          const Real reach = radius(i) + radius(j);
+          const Real reach = r_i + x(j, 3);
           const Real distance2 = dot(d, d);
           // Most listed pairs are within the skin but apart: decide on the
           // squared distance, and touch their history only if they were in contact.

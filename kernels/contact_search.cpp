@@ -64,8 +64,7 @@ struct CellIndexer {
 // of particle i, scanning the 27 cells around i's cell in a fixed order.
 struct NeighborCandidates {
   CellIndexer indexer;
-  View<Real* [3]> x;
-  View<Real*> radius;
+  View<Real* [4]> x;  // x, y, z, radius
   View<int*> cell_start;
   Real skin;
 
@@ -86,7 +85,7 @@ struct NeighborCandidates {
           for (int j = cell_start(c); j < cell_start(c + 1); ++j) {
             if (j == i) continue;
             const Real dx = x(i, 0) - x(j, 0), dy = x(i, 1) - x(j, 1), dz = x(i, 2) - x(j, 2);
-            const Real reach = radius(i) + radius(j) + skin;
+            const Real reach = x(i, 3) + x(j, 3) + skin;
             if (dx * dx + dy * dy + dz * dz < reach * reach) visit(j);
           }
         }
@@ -137,8 +136,10 @@ ContactSearch::ContactSearch(const CellGrid& grid, Real skin, std::size_t partic
       current_(allocate_list(particle_count, 0)),
       previous_(allocate_list(particle_count, 0)),
       scratch_vector_("millsim::scratch_vector", particle_count),
+      scratch_position_("millsim::scratch_position", particle_count),
       scratch_scalar_("millsim::scratch_scalar", particle_count),
-      scratch_int_("millsim::scratch_int", particle_count)
+      scratch_int_("millsim::scratch_int", particle_count),
+      counts_("millsim::neighbor_counts", particle_count + 1)
 {
   if (particle_count >= (std::size_t(1) << 31)) throw std::length_error("more than 2^31 particles");
   // Force the first call to rebuild: references far away.
@@ -189,7 +190,7 @@ int ContactSearch::rebuild(ParticleState& state, WallHistory& walls)
       "millsim::permutation", range(n), KOKKOS_LAMBDA(const int i) { permutation(i) = static_cast<int>(keys(i) & 0xffffffffu); });
 
   // 2. Reorder every per-particle field.
-  permute_rows(state.position, scratch_vector_, permutation);
+  permute_rows(state.position, scratch_position_, permutation);
   permute_rows(state.velocity, scratch_vector_, permutation);
   permute_rows(state.angular_velocity, scratch_vector_, permutation);
   permute_rows(state.force, scratch_vector_, permutation);
@@ -201,9 +202,14 @@ int ContactSearch::rebuild(ParticleState& state, WallHistory& walls)
   permute_scalars(state.material, scratch_int_, permutation);
   permute_scalars(state.id, scratch_int_, permutation);
   if (walls.spring.extent(1) > 0) {
+    // Permuted into a second buffer kept from the previous rebuild, then swapped.
     const std::size_t w = walls.spring.extent(1);
-    View<Real** [3]> spring("millsim::wall_spring", n, w);
-    View<int**> touching("millsim::wall_touching", n, w);
+    if (wall_spring_scratch_.extent(0) != static_cast<std::size_t>(n) || wall_spring_scratch_.extent(1) != w) {
+      wall_spring_scratch_ = View<Real** [3]>("millsim::wall_spring", n, w);
+      wall_touching_scratch_ = View<int**>("millsim::wall_touching", n, w);
+    }
+    const auto spring = wall_spring_scratch_;
+    const auto touching = wall_touching_scratch_;
     const auto old_spring = walls.spring;
     const auto old_touching = walls.touching;
     Kokkos::parallel_for(
@@ -214,8 +220,8 @@ int ContactSearch::rebuild(ParticleState& state, WallHistory& walls)
             for (int d = 0; d < 3; ++d) spring(i, k, d) = old_spring(from, k, d);
           }
         });
-    walls.spring = spring;
-    walls.touching = touching;
+    std::swap(walls.spring, wall_spring_scratch_);
+    std::swap(walls.touching, wall_touching_scratch_);
   }
 
   // 3. Cell ranges: particles of cell c are cell_start(c) .. cell_start(c+1)-1,
@@ -240,8 +246,8 @@ int ContactSearch::rebuild(ParticleState& state, WallHistory& walls)
   const Real skin = skin_;
   const auto radius = state.radius;
   const auto id = state.id;
-  View<int*> counts("millsim::neighbor_counts", n + 1);
-  const NeighborCandidates for_each_candidate{indexer, x, radius, cell_start, skin};
+  const auto counts = counts_;
+  const NeighborCandidates for_each_candidate{indexer, x, cell_start, skin};
   Kokkos::parallel_for(
       "millsim::neighbor_count", range(n), KOKKOS_LAMBDA(const int i) {
         int count = 0;

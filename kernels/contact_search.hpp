@@ -62,15 +62,19 @@ private:
   CellGrid grid_;
   Real skin_;
   long long rebuilds_ = 0;
-  View<Real* [3]> reference_position_;
+  View<Real* [4]> reference_position_;
   View<std::uint64_t*> keys_;
   View<int*> permutation_;  // new index → old index
   View<int*> cell_start_;   // cell_count + 1
   NeighborList current_, previous_;
   // Scratch for permuting fields without allocating on each rebuild.
   View<Real* [3]> scratch_vector_;
+  View<Real* [4]> scratch_position_;
   View<Real*> scratch_scalar_;
   View<int*> scratch_int_;
+  View<int*> counts_;  // N + 1: neighbours per particle, then the offsets
+  View<Real** [3]> wall_spring_scratch_;
+  View<int**> wall_touching_scratch_;
 };
 
 }  // namespace millsim

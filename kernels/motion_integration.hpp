@@ -16,6 +16,8 @@ using Vector3 = std::array<Real, 3>;
 
 void half_kick(const ParticleState& state, const Vector3& gravity, Real time_step);
 void drift(const ParticleState& state, Real time_step);
+// half_kick then drift in one pass over the particles (the first half of a step).
+void kick_and_drift(const ParticleState& state, const Vector3& gravity, Real time_step);
 void clear_forces(const ParticleState& state);
 
 }  // namespace millsim

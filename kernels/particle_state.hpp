@@ -9,7 +9,9 @@
 namespace millsim {
 
 struct ParticleState {
-  View<Real* [3]> position;          // m
+  // m: x, y, z, and in column 3 the radius again, so that the contact
+  // kernels gather a partner's position and radius in one 32-byte load.
+  View<Real* [4]> position;
   View<Real* [3]> velocity;          // m/s
   View<Real* [3]> angular_velocity;  // rad/s
   View<Real* [3]> force;             // N, sum of contact and fluid forces this step

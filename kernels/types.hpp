@@ -36,6 +36,12 @@ using RangePolicy = Kokkos::RangePolicy<ExecutionSpace>;
 
 inline RangePolicy range(std::size_t n) { return RangePolicy(0, n); }
 
+// For loops whose cost per index varies (contacts per particle): threads take
+// chunks as they finish instead of one fixed share each.
+using BalancedPolicy = Kokkos::RangePolicy<ExecutionSpace, Kokkos::Schedule<Kokkos::Dynamic>>;
+
+inline BalancedPolicy balanced_range(std::size_t n) { return BalancedPolicy(0, n); }
+
 // Math functions moved from Kokkos::Experimental to Kokkos in 3.7.
 namespace math {
 #if KOKKOS_VERSION >= 30700

@@ -23,6 +23,7 @@ ParticleState upload_particles(const InitialParticles& initial)
       position(i, d) = initial.position[i][d];
       velocity(i, d) = initial.velocity[i][d];
     }
+    position(i, 3) = r;
     radius(i) = r;
     mass(i) = m;
     inertia(i) = 0.4 * m * r * r;

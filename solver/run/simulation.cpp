@@ -142,8 +142,7 @@ private:
   {
     {
       auto timer = timers_.measure("integrate");
-      half_kick(world_.particles, scene_.gravity, dt_);
-      drift(world_.particles, dt_);
+      kick_and_drift(world_.particles, scene_.gravity, dt_);
     }
     if (dem_) {
       {

@@ -98,5 +98,35 @@ TEST(MotionIntegration, ConstantForceAndTorqueMatchClosedForm)
   }
 }
 
+TEST(MotionIntegration, FusedKickAndDriftEqualsKickThenDriftBitwise)
+{
+  const auto initial = spread_of_particles(50);
+  ParticleState a = coupling::upload_particles(initial), b = coupling::upload_particles(initial);
+  const Vector3 g{0.4, -1.0, -9.81};
+  for (ParticleState* s : {&a, &b}) {
+    const auto force = s->force;
+    const auto torque = s->torque;
+    Kokkos::parallel_for(
+        "test::loads", range(s->size()), KOKKOS_LAMBDA(const int i) {
+          force(i, 0) = 1e-4 * i;
+          torque(i, 2) = 1e-9 * i;
+        });
+  }
+  for (int k = 0; k < 100; ++k) {
+    half_kick(a, g, 1e-4);
+    drift(a, 1e-4);
+    kick_and_drift(b, g, 1e-4);
+  }
+  auto xa = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), a.position);
+  auto xb = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), b.position);
+  auto wa = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), a.angular_velocity);
+  auto wb = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), b.angular_velocity);
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (int d = 0; d < 3; ++d) {
+      EXPECT_EQ(xa(i, d), xb(i, d));
+      EXPECT_EQ(wa(i, d), wb(i, d));
+    }
+}
+
 }  // namespace
 }  // namespace millsim

@@ -59,14 +59,14 @@ public:
 
   void step(Real dt, const Vector3& gravity = {0, 0, 0})
   {
-    half_kick(state_, gravity, dt);
-    drift(state_, dt);
+    kick_and_drift(state_, gravity, dt);
     forces(dt);
     half_kick(state_, gravity, dt);
   }
 
   // Host copies, indexed by particle id.
-  std::vector<Vec3> by_id(const View<Real* [3]>& field) const
+  template <class Field>
+  std::vector<Vec3> by_id(const Field& field) const
   {
     auto host = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), field);
     auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state_.id);
