@@ -15,3 +15,7 @@ millsim_benchmark(bench_contact contact_bench.cpp)
 add_executable(time_step_study accuracy/time_step_study.cpp)
 target_link_libraries(time_step_study PRIVATE millsim_solver millsim_warnings)
 target_include_directories(time_step_study PRIVATE ${PROJECT_SOURCE_DIR})
+
+add_executable(oblique_impact_study accuracy/oblique_impact_study.cpp)
+target_link_libraries(oblique_impact_study PRIVATE millsim_solver millsim_warnings)
+target_include_directories(oblique_impact_study PRIVATE ${PROJECT_SOURCE_DIR})

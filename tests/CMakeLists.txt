@@ -23,6 +23,7 @@ millsim_test(kernels_verification_tests verification kernels/motion_integration_
 millsim_test(geometry_unit_tests unit geometry/box_mesh_test.cpp)
 millsim_test(solver_unit_tests unit
   solver/atomic_file_test.cpp
+  solver/insertion_test.cpp
   solver/results_writer_test.cpp
   solver/scene_reference_test.cpp
   solver/scene_validation_test.cpp)

@@ -89,6 +89,21 @@ diameter_max = 2e-3
   EXPECT_DOUBLE_EQ(x[0], 0.001);  // the lattice site: one radius from the region's corner (+0.1% clearance)
 }
 
+TEST(RunDirectory, AForcedTooLargeTimeStepIsStoppedByTheOverlapDetector)
+{
+  // c_t = 1.5, above the single-contact stability limit (0.874) and forced:
+  // the settling bed blows up and the run must stop with exit 3, not finish.
+  const auto dir = scratch_directory("unstable") / "run";
+  const auto bed = std::filesystem::path(MILLSIM_SOURCE_DIR) / "tests" / "scenes" / "small_bed.toml";
+  const ProcessResult refused = run_millsim({"check", bed.string(), "--set", "simulation.time_step_factor=1.5"});
+  EXPECT_EQ(refused.exit_code, 2) << "without force_time_step the step is refused";
+  const ProcessResult r = run_millsim({"run", bed.string(), "--out", dir.string(), "--quiet", "--set", "simulation.time_step_factor=1.5",
+                                       "--set", "simulation.force_time_step=true"});
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("exceeds contact.max_overlap_ratio"), std::string::npos) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir / "summary.json"))["status"], "failed");
+}
+
 TEST(RunDirectory, ProgressLinesWhenNotQuiet)
 {
   const auto dir = scratch_directory("progress");

@@ -72,5 +72,47 @@ TEST(ContactLaw, MaximumOverlapOfAnElasticImpactIsVTimesSqrtMassOverStiffness)
   EXPECT_NEAR(m.max_overlap, expected, 1e-3 * expected);  // sampled at 2000 steps per contact: < 1e-5 low
 }
 
+TEST(ContactLaw, CylinderWallGivesThePlaneWallRestitution)
+{
+  // A bead inside a cylinder (R = 0.1 m, axis z) moving radially outwards
+  // hits the casing as it would a plane: same m* = m, same closed form.
+  const double e = 0.5, radius = 1e-3, density = 3900, k = 1e5, speed = 0.5;
+  const double m = sphere_mass(radius, density);
+  const double zeta = damping_ratio_for(e);
+  const double t_c = M_PI / (std::sqrt(k / m) * std::sqrt(1 - zeta * zeta));
+  const double dt = t_c / 2000;
+  AnalyticWall casing{};
+  casing.shape = WallShape::cylinder;
+  casing.point = {0, 0, 0};
+  casing.direction = {0, 0, 1};
+  casing.radius = 0.1;
+  casing.media_inside = 1;
+  casing.stiffness_constant = 2 * k;
+  const double start = 0.1 - radius - 20 * speed * dt;
+  DemHarness h(spheres({{start, 0, 0.05}}, {{speed, 0, 0}}, radius, density), k, frictionless(zeta), {casing});
+  for (int s = 0; s < 100000 && h.positions()[0].x >= start - 1e-9; ++s) h.step(dt);
+  EXPECT_NEAR(-h.velocities()[0].x / speed, e, 0.005 * e);  // the 0.5%
+}
+
+TEST(ContactLaw, CollisionEnergyLandsInItsSpectrumBin)
+{
+  // Head-on at ±0.5 m/s: E_n = ½·m*·(1 m/s)² at impact, one collision counted
+  // once (not once per side of the pair).
+  ImpactSetup s;
+  const double m_eff = 0.5 * sphere_mass(s.radius, s.density);
+  const double energy = 0.5 * m_eff * (2 * s.speed) * (2 * s.speed);
+  const double e_n = std::log10(energy);
+  const int bin = static_cast<int>(std::floor((e_n + 15) * 10));
+  auto p = spheres({{-s.radius - 1e-6, 0, 0}, {s.radius + 1e-6, 0, 0}}, {{s.speed, 0, 0}, {-s.speed, 0, 0}}, s.radius, s.density);
+  DemHarness h(p, s.stiffness, frictionless(0), {});
+  const double dt = M_PI * std::sqrt(m_eff / s.stiffness) / 2000;
+  for (int k = 0; k < 6000; ++k) h.step(dt);
+  const auto counts = h.collision_counts();
+  long long total = 0;
+  for (long long c : counts) total += c;
+  EXPECT_EQ(total, 1);
+  EXPECT_EQ(counts[bin], 1) << "E = " << energy << " J";
+}
+
 }  // namespace
 }  // namespace millsim::testing

@@ -81,12 +81,8 @@ public:
   const ContactSummary& last_pairs() const { return pairs_summary_; }
   const ContactSummary& last_walls() const { return walls_summary_; }
   ParticleState& state() { return state_; }
-  long long collisions() const
-  {
-    long long total = 0;
-    for (long long c : coupling::download_counts(spectrum_.counts)) total += c;
-    return total;
-  }
+  // Collision spectrum: bins of 0.1 decade from 1e-15 J.
+  std::vector<long long> collision_counts() const { return coupling::download_counts(spectrum_.counts); }
 
 private:
   static ParticleState upload(coupling::InitialParticles p, double stiffness)
