@@ -21,10 +21,13 @@ struct Bed {
   CellGrid grid;
 };
 
-Bed dense_bed(std::int64_t n)
+// spacing: nearest-neighbour distance over the diameter (0.99: compressed,
+// every neighbour touching; 1.02: 2% gaps, every neighbour listed but none
+// touching).
+Bed fcc_bed(std::int64_t n, Real spacing)
 {
   const int cells = static_cast<int>(std::ceil(std::cbrt(n / 4.0)));
-  const Real a = std::sqrt(2.0) * 2 * radius * 0.99;
+  const Real a = std::sqrt(2.0) * 2 * radius * spacing;
   const double basis[4][3] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
   coupling::InitialParticles p;
   for (int k = 0; k < cells && static_cast<std::int64_t>(p.radius.size()) < n; ++k)
@@ -45,7 +48,7 @@ Bed dense_bed(std::int64_t n)
 
 void ContactSearchRebuild(benchmark::State& state)
 {
-  Bed bed = dense_bed(state.range(0));
+  Bed bed = fcc_bed(state.range(0), 0.99);
   ContactSearch search(bed.grid, 0.3 * radius, bed.state.size());
   WallHistory walls;
   for (auto _ : state) {
@@ -56,9 +59,9 @@ void ContactSearchRebuild(benchmark::State& state)
 }
 BENCHMARK(ContactSearchRebuild)->RangeMultiplier(10)->Range(10000, 1000000)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-void ParticleContactForces(benchmark::State& state)
+void contact_forces(benchmark::State& state, Real spacing)
 {
-  Bed bed = dense_bed(state.range(0));
+  Bed bed = fcc_bed(state.range(0), spacing);
   ContactSearch search(bed.grid, 0.3 * radius, bed.state.size());
   WallHistory walls;
   search.rebuild(bed.state, walls);
@@ -73,7 +76,14 @@ void ParticleContactForces(benchmark::State& state)
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));
   state.counters["contacts_per_particle"] = static_cast<double>(contacts) / state.range(0);
+  state.counters["listed_per_particle"] = static_cast<double>(search.list().partner.extent(0)) / state.range(0) / 1.2;
 }
+
+void ParticleContactForces(benchmark::State& state) { contact_forces(state, 0.99); }
 BENCHMARK(ParticleContactForces)->RangeMultiplier(10)->Range(10000, 1000000)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The same lattice with 2% gaps: the cost of walking the list alone.
+void ListedButApart(benchmark::State& state) { contact_forces(state, 1.02); }
+BENCHMARK(ListedButApart)->RangeMultiplier(10)->Range(10000, 1000000)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

@@ -99,14 +99,9 @@ bool clear_of_walls(const scene::Scene& s, const Vector3& x, double r)
 std::vector<Vector3> lattice_sites(const scene::Scene& s, double site_radius)
 {
   const scene::Region& region = s.particles->region;
-  Vector3 lo, hi;
-  if (region.cylinder) {
-    lo = {region.base_center[0] - region.outer_radius, region.base_center[1] - region.outer_radius, region.base_center[2]};
-    hi = {region.base_center[0] + region.outer_radius, region.base_center[1] + region.outer_radius, region.base_center[2] + region.height};
-  } else {
-    lo = region.box.lower;
-    hi = region.box.upper;
-  }
+  const scene::Box bounds = region.bounding_box();
+  const Vector3& lo = bounds.lower;
+  const Vector3& hi = bounds.upper;
   // FCC: nearest neighbours at a/√2 = one largest diameter plus 0.1% clearance.
   const double a = std::sqrt(2.0) * 2 * site_radius * 1.001;
   const double basis[4][3] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};

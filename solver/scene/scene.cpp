@@ -30,6 +30,13 @@ double Region::volume() const
   return (box.upper[0] - box.lower[0]) * (box.upper[1] - box.lower[1]) * (box.upper[2] - box.lower[2]);
 }
 
+Box Region::bounding_box() const
+{
+  if (!cylinder) return box;
+  return {{base_center[0] - outer_radius, base_center[1] - outer_radius, base_center[2]},
+          {base_center[0] + outer_radius, base_center[1] + outer_radius, base_center[2] + height}};
+}
+
 double ParticleBlock::smallest_diameter() const
 {
   double d = sizes.front().diameter_min;
@@ -297,17 +304,9 @@ private:
       if (!r.sections.count("domain")) issues_.push_back({r.file, 0, "domain", "", "expected a table [domain]: a scene with particles needs one"});
     } else {
       const Box& d = *scene_.domain;
-      const double margin = 0;
-      Vector3 lo, hi;
-      if (region.cylinder) {
-        lo = {region.base_center[0] - region.outer_radius, region.base_center[1] - region.outer_radius, region.base_center[2]};
-        hi = {region.base_center[0] + region.outer_radius, region.base_center[1] + region.outer_radius, region.base_center[2] + region.height};
-      } else {
-        lo = region.box.lower;
-        hi = region.box.upper;
-      }
+      const Box b = region.bounding_box();
       for (int k = 0; k < 3; ++k) {
-        if (lo[k] < d.lower[k] - margin || hi[k] > d.upper[k] + margin) {
+        if (b.lower[k] < d.lower[k] || b.upper[k] > d.upper[k]) {
           fail(region.cylinder ? "particles.region.base_center" : "particles.region.upper",
                "expected the region inside the domain [" + format_value(d.lower) + ", " + format_value(d.upper) + "]");
           break;

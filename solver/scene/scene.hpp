@@ -88,6 +88,7 @@ struct Region {
   double inner_radius = 0;
   double outer_radius = 0;
   double volume() const;    // m³
+  Box bounding_box() const;
 };
 
 struct ParticleBlock {
