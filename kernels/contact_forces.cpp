@@ -146,8 +146,31 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
   return {sums.max_ratio, sums.worst, sums.touching, 0};
 }
 
+int particles_near_walls(const ParticleState& state, const View<AnalyticWall*>& walls, Real margin, const View<int*>& candidates)
+{
+  const auto x = state.position;
+  const int wall_count = static_cast<int>(walls.extent(0));
+  int count = 0;
+  Kokkos::parallel_scan(
+      "millsim::particles_near_walls", range(state.size()),
+      KOKKOS_LAMBDA(const int i, int& next, const bool final) {
+        const Vec3 x_i{x(i, 0), x(i, 1), x(i, 2)};
+        bool near = false;
+        for (int k = 0; k < wall_count && !near; ++k) {
+          Vec3 n;
+          near = wall_gap(walls(k), x_i, n) < x(i, 3) + margin;
+        }
+        if (near) {
+          if (final) candidates(next) = i;
+          ++next;
+        }
+      },
+      count);
+  return count;
+}
+
 ContactSummary wall_contact_forces(const ParticleState& state, WallHistory& history, const View<AnalyticWall*>& walls,
-                                   const MaterialPairTable& pairs, Real dt)
+                                   const MaterialPairTable& pairs, Real dt, const View<int*>& candidates, int candidate_count)
 {
   const auto x = state.position;
   const auto v = state.velocity;
@@ -165,25 +188,15 @@ ContactSummary wall_contact_forces(const ParticleState& state, WallHistory& hist
 
   ContactSums sums;
   Kokkos::parallel_reduce(
-      "millsim::wall_contact_forces", range(state.size()),
-      KOKKOS_LAMBDA(const int i, ContactSums& acc) {
+      "millsim::wall_contact_forces", range(candidate_count),
+      KOKKOS_LAMBDA(const int q, ContactSums& acc) {
+        const int i = candidates(q);
         const Vec3 x_i = row(x, i), v_i = row(v, i), w_i = row(w, i);
         Vec3 f{0, 0, 0}, t{0, 0, 0};
         for (int k = 0; k < wall_count; ++k) {
           const AnalyticWall& wall = walls(k);
           Vec3 n;
-          Real gap;  // distance from the centre to the wall surface, on the media side
-          if (wall.shape == WallShape::plane) {
-            n = wall.direction;
-            gap = dot(x_i - wall.point, n);
-          } else {
-            const Vec3 d = x_i - wall.point;
-            const Vec3 radial = d - dot(d, wall.direction) * wall.direction;
-            const Real rho = norm(radial);
-            const Vec3 outward = rho > 0 ? (1 / rho) * radial : Vec3{1, 0, 0};
-            n = wall.media_inside ? -outward : outward;
-            gap = wall.media_inside ? wall.radius - rho : rho - wall.radius;
-          }
+          const Real gap = wall_gap(wall, x_i, n);
           const Real overlap = radius(i) - gap;
           if (!(overlap > 0)) {
             if (touching(i, k)) {  // write the history only when a contact ends

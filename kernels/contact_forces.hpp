@@ -56,8 +56,30 @@ struct ContactSummary {
 ContactSummary particle_contact_forces(const ParticleState& state, NeighborList& list, const MaterialPairTable& pairs, Real dt,
                                        const CollisionSpectrum& spectrum);
 
-// Adds the forces and torques of the analytic walls.
+// Distance from x to the wall surface on the media side, and the unit normal
+// from the wall towards x.
+KOKKOS_INLINE_FUNCTION Real wall_gap(const AnalyticWall& wall, const Vec3& x, Vec3& normal)
+{
+  if (wall.shape == WallShape::plane) {
+    normal = wall.direction;
+    return dot(x - wall.point, normal);
+  }
+  const Vec3 d = x - wall.point;
+  const Vec3 radial = d - dot(d, wall.direction) * wall.direction;
+  const Real rho = norm(radial);
+  const Vec3 outward = rho > 0 ? (1 / rho) * radial : Vec3{1, 0, 0};
+  normal = wall.media_inside ? -outward : outward;
+  return wall.media_inside ? wall.radius - rho : rho - wall.radius;
+}
+
+// Indices of the particles within `margin` of touching some wall, written to
+// `candidates`; returns their number. Called after each neighbour-list
+// rebuild with margin = skin: a particle moves less than half the skin before
+// the next one, so no other particle can reach a (static) wall in between.
+int particles_near_walls(const ParticleState& state, const View<AnalyticWall*>& walls, Real margin, const View<int*>& candidates);
+
+// Adds the forces and torques of the analytic walls on the candidate particles.
 ContactSummary wall_contact_forces(const ParticleState& state, WallHistory& history, const View<AnalyticWall*>& walls,
-                                   const MaterialPairTable& pairs, Real dt);
+                                   const MaterialPairTable& pairs, Real dt, const View<int*>& candidates, int candidate_count);
 
 }  // namespace millsim

@@ -36,6 +36,7 @@ DemModel::DemModel(const scene::Scene& scene, ParticleState& state)
 {
   wall_history_.spring = View<Real** [3]>("millsim::wall_spring", state.size(), walls_device_.extent(0));
   wall_history_.touching = View<int**>("millsim::wall_touching", state.size(), walls_device_.extent(0));
+  near_walls_ = View<int*>("millsim::near_walls", state.size());
   spectrum_.lowest_energy = scene.spectrum.lowest_energy;
   spectrum_.bins_per_decade = scene.spectrum.bins_per_decade;
   spectrum_.counts = View<long long*>("millsim::collision_counts",
@@ -46,6 +47,7 @@ void DemModel::update_contact_search(ParticleState& state, long long step, doubl
 {
   if (!search_.needs_rebuild(state)) return;
   const int outside = search_.rebuild(state, wall_history_);
+  if (walls_device_.extent(0) > 0) near_wall_count_ = particles_near_walls(state, walls_device_, search_.skin(), near_walls_);
   if (outside > 0)
     throw SimulationError(step, time, std::to_string(outside) + " particle(s)",
                           "left the domain [" + scene::format_value(domain_.lower) + ", " + scene::format_value(domain_.upper) +
@@ -56,7 +58,7 @@ void DemModel::compute_forces(ParticleState& state, Real dt, long long step, dou
 {
   particles_ = particle_contact_forces(state, search_.list(), pairs_, dt, spectrum_);
   if (walls_device_.extent(0) > 0)
-    walls_ = wall_contact_forces(state, wall_history_, walls_device_, pairs_, dt);
+    walls_ = wall_contact_forces(state, wall_history_, walls_device_, pairs_, dt, near_walls_, near_wall_count_);
   const ContactSummary& worst = walls_.max_overlap_ratio > particles_.max_overlap_ratio ? walls_ : particles_;
   if (worst.max_overlap_ratio > max_overlap_ratio_)
     throw SimulationError(step, time, "particle " + std::to_string(coupling::particle_id_at(state, worst.worst_particle)),

@@ -51,6 +51,7 @@ public:
     Kokkos::deep_copy(walls_, host_walls);
     history_.spring = View<Real** [3]>("test::wall_spring", particles.radius.size(), walls.size());
     history_.touching = View<int**>("test::wall_touching", particles.radius.size(), walls.size());
+    near_ = View<int*>("test::near_walls", particles.radius.size());
     spectrum_.lowest_energy = 1e-15;
     spectrum_.bins_per_decade = 10;
     spectrum_.counts = View<long long*>("test::spectrum", 160);
@@ -103,9 +104,12 @@ private:
   }
   void forces(Real dt)
   {
-    if (search_.needs_rebuild(state_)) search_.rebuild(state_, history_);
+    if (search_.needs_rebuild(state_)) {
+      search_.rebuild(state_, history_);
+      near_count_ = walls_.extent(0) > 0 ? particles_near_walls(state_, walls_, search_.skin(), near_) : 0;
+    }
     pairs_summary_ = particle_contact_forces(state_, search_.list(), pairs_, dt, spectrum_);
-    if (walls_.extent(0) > 0) walls_summary_ = wall_contact_forces(state_, history_, walls_, pairs_, dt);
+    if (walls_.extent(0) > 0) walls_summary_ = wall_contact_forces(state_, history_, walls_, pairs_, dt, near_, near_count_);
   }
 
   ParticleState state_;
@@ -113,6 +117,8 @@ private:
   MaterialPairTable pairs_;
   View<AnalyticWall*> walls_;
   WallHistory history_;
+  View<int*> near_;
+  int near_count_ = 0;
   CollisionSpectrum spectrum_;
   ContactSummary pairs_summary_, walls_summary_;
 };
