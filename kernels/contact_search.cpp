@@ -118,9 +118,8 @@ NeighborList allocate_list(std::size_t particles, std::size_t slots)
   NeighborList list;
   list.offsets = View<int*>("millsim::neighbor_offsets", particles + 1);
   list.partner = View<int*>("millsim::neighbor_partner", slots);
-  list.partner_id = View<int*>("millsim::neighbor_partner_id", slots);
   list.spring = View<Real* [3]>("millsim::neighbor_spring", slots);
-  list.touching = View<int*>("millsim::neighbor_touching", slots);
+  list.touching = View<std::uint8_t*>("millsim::neighbor_touching", slots);
   return list;
 }
 
@@ -139,7 +138,8 @@ ContactSearch::ContactSearch(const CellGrid& grid, Real skin, std::size_t partic
       scratch_position_("millsim::scratch_position", particle_count),
       scratch_scalar_("millsim::scratch_scalar", particle_count),
       scratch_int_("millsim::scratch_int", particle_count),
-      counts_("millsim::neighbor_counts", particle_count + 1)
+      counts_("millsim::neighbor_counts", particle_count + 1),
+      previous_id_("millsim::previous_id", particle_count)
 {
   if (particle_count >= (std::size_t(1) << 31)) throw std::length_error("more than 2^31 particles");
   // Force the first call to rebuild: references far away.
@@ -189,7 +189,8 @@ int ContactSearch::rebuild(ParticleState& state, WallHistory& walls)
   Kokkos::parallel_for(
       "millsim::permutation", range(n), KOKKOS_LAMBDA(const int i) { permutation(i) = static_cast<int>(keys(i) & 0xffffffffu); });
 
-  // 2. Reorder every per-particle field.
+  // 2. Reorder every per-particle field (keeping the old ids for step 4).
+  Kokkos::deep_copy(previous_id_, state.id);
   permute_rows(state.position, scratch_position_, permutation);
   permute_rows(state.velocity, scratch_vector_, permutation);
   permute_rows(state.angular_velocity, scratch_vector_, permutation);
@@ -201,27 +202,23 @@ int ContactSearch::rebuild(ParticleState& state, WallHistory& walls)
   permute_scalars(state.stiffness_factor, scratch_scalar_, permutation);
   permute_scalars(state.material, scratch_int_, permutation);
   permute_scalars(state.id, scratch_int_, permutation);
-  if (walls.spring.extent(1) > 0) {
-    // Permuted into a second buffer kept from the previous rebuild, then swapped.
-    const std::size_t w = walls.spring.extent(1);
-    if (wall_spring_scratch_.extent(0) != static_cast<std::size_t>(n) || wall_spring_scratch_.extent(1) != w) {
-      wall_spring_scratch_ = View<Real** [3]>("millsim::wall_spring", n, w);
-      wall_touching_scratch_ = View<int**>("millsim::wall_touching", n, w);
-    }
-    const auto spring = wall_spring_scratch_;
-    const auto touching = wall_touching_scratch_;
-    const auto old_spring = walls.spring;
-    const auto old_touching = walls.touching;
+  // Wall history, one wall at a time through the per-particle scratch.
+  for (std::size_t k = 0; k < walls.spring.extent(1); ++k) {
+    const auto spring = walls.spring;
+    const auto touching = walls.touching;
+    const auto scratch_spring = scratch_vector_;
+    const auto scratch_touching = scratch_int_;
     Kokkos::parallel_for(
-        "millsim::permute_wall_history", range(n), KOKKOS_LAMBDA(const int i) {
+        "millsim::gather_wall_history", range(n), KOKKOS_LAMBDA(const int i) {
           const int from = permutation(i);
-          for (std::size_t k = 0; k < w; ++k) {
-            touching(i, k) = old_touching(from, k);
-            for (int d = 0; d < 3; ++d) spring(i, k, d) = old_spring(from, k, d);
-          }
+          scratch_touching(i) = touching(from, k);
+          for (int d = 0; d < 3; ++d) scratch_spring(i, d) = spring(from, k, d);
         });
-    std::swap(walls.spring, wall_spring_scratch_);
-    std::swap(walls.touching, wall_touching_scratch_);
+    Kokkos::parallel_for(
+        "millsim::store_wall_history", range(n), KOKKOS_LAMBDA(const int i) {
+          touching(i, k) = scratch_touching(i);
+          for (int d = 0; d < 3; ++d) spring(i, k, d) = scratch_spring(i, d);
+        });
   }
 
   // 3. Cell ranges: particles of cell c are cell_start(c) .. cell_start(c+1)-1,
@@ -274,18 +271,18 @@ int ContactSearch::rebuild(ParticleState& state, WallHistory& walls)
   const NeighborList list = current_;
   const NeighborList old = previous_;
   const bool has_history = old.partner.extent(0) > 0;
+  const auto previous_id = previous_id_;
   Kokkos::parallel_for(
       "millsim::neighbor_fill", range(n), KOKKOS_LAMBDA(const int i) {
         int s = list.offsets(i);
         const int from = permutation(i);
         for_each_candidate(i, [&](int j) {
           list.partner(s) = j;
-          list.partner_id(s) = id(j);
           Real spring[3] = {0, 0, 0};
-          int touching = 0;
+          std::uint8_t touching = 0;
           if (has_history) {
             for (int o = old.offsets(from); o < old.offsets(from + 1); ++o) {
-              if (old.partner_id(o) == id(j)) {
+              if (previous_id(old.partner(o)) == id(j)) {
                 for (int d = 0; d < 3; ++d) spring[d] = old.spring(o, d);
                 touching = old.touching(o);
                 break;

@@ -6,9 +6,12 @@
 // unseen). Each pair is listed from both sides, so force kernels write only to
 // their own particle: no atomics, and results independent of thread count.
 // The tangential spring history of each listed pair survives rebuilds and
-// reordering: it is carried by (particle id, partner id).
+// reordering: it is carried by (particle id, partner id), looked up in the
+// old list through the ids the particles had before the sort.
 
 #include "particle_state.hpp"
+
+#include <cstdint>
 
 namespace millsim {
 
@@ -28,10 +31,9 @@ CellGrid make_cell_grid(const Real lower[3], const Real upper[3], Real min_cell_
 // offsets(i) <= s < offsets(i+1).
 struct NeighborList {
   View<int*> offsets;        // N + 1
-  View<int*> partner;        // partner index in the current particle order
-  View<int*> partner_id;     // partner's stable id (for history transfer)
-  View<Real* [3]> spring;    // tangential spring displacement, m
-  View<int*> touching;       // 1 while the pair overlaps (set by the force kernel)
+  View<int*> partner;             // partner index in the current particle order
+  View<Real* [3]> spring;          // tangential spring displacement, m
+  View<std::uint8_t*> touching;    // 1 while the pair overlaps (set by the force kernel)
 };
 
 // History of each particle against each analytic wall; permuted with the particles.
@@ -72,9 +74,8 @@ private:
   View<Real* [4]> scratch_position_;
   View<Real*> scratch_scalar_;
   View<int*> scratch_int_;
-  View<int*> counts_;  // N + 1: neighbours per particle, then the offsets
-  View<Real** [3]> wall_spring_scratch_;
-  View<int**> wall_touching_scratch_;
+  View<int*> counts_;       // N + 1: neighbours per particle, then the offsets
+  View<int*> previous_id_;  // ids in the order before the rebuild's sort, for the history transfer
 };
 
 }  // namespace millsim

@@ -95,7 +95,7 @@ TEST(ContactSearch, SpringHistoryFollowsItsPairThroughARebuild)
       "test::label_springs", range(state.size()), KOKKOS_LAMBDA(const int i) {
         for (int s = list.offsets(i); s < list.offsets(i + 1); ++s) {
           list.spring(s, 0) = id(i);
-          list.spring(s, 1) = list.partner_id(s);
+          list.spring(s, 1) = id(list.partner(s));
           list.spring(s, 2) = 1;
           list.touching(s) = 1;
         }
