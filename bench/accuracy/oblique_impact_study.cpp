@@ -12,21 +12,12 @@ int main()
   millsim::initialize_kokkos(1);
   {
     using namespace millsim::testing;
-    const double mu = 0.092, e = 0.98, R = 2.5e-3, m = sphere_mass(R, 4000);
-    const double e_star = 1 / ((1 - 0.23 * 0.23) / 380e9 + (1 - 0.33 * 0.33) / 70e9);
-    const double overlap = std::pow(15 * m * 3.9 * 3.9 / (16 * e_star * std::sqrt(R)), 0.4);
+    const double mu = chung_ooi_friction, e = chung_ooi_restitution, R = chung_ooi_radius;
     std::printf("| θ (°) | e_t | rigid-body e_t | ω' (rad/s) | rigid-body ω' | Chung & Ooi measured e_t |\n|---|---|---|---|---|---|\n");
     const double measured[] = {0.95, 0.69, 0.62, 0.62, 0.63};
     for (int degrees = 5; degrees <= 85; degrees += 5) {
       const double theta = degrees * M_PI / 180;
-      ImpactSetup s;
-      s.radius = R;
-      s.density = 4000;
-      s.speed = 3.9;
-      s.angle = theta;
-      s.against_wall = true;
-      s.stiffness = m * 3.9 * 3.9 / (overlap * overlap);
-      s.pair = {damping_ratio_for(e), 2.0 / 7.0, 0.0, mu, 0.0};
+      const ImpactSetup s = chung_ooi_oblique_impact(theta, damping_ratio_for(e));
       const ImpactMeasurement r = measure_impact(s);
       const double v_n = 3.9 * std::cos(theta), v_t = 3.9 * std::sin(theta);
       const bool sliding = std::tan(theta) >= 3.5 * mu * (1 + e);

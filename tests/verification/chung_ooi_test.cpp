@@ -79,21 +79,8 @@ class ChungOoiOblique : public ::testing::TestWithParam<double> {};
 
 TEST_P(ChungOoiOblique, GrossSlidingFollowsRigidBodyImpulseTheory)
 {
-  // Test 4: aluminium oxide (R 2.5 mm, 4000 kg/m³) on aluminium alloy,
-  // |v| = 3.9 m/s at θ from the normal, μ = 0.092, e = 0.98, no initial spin.
-  const double theta = GetParam() * M_PI / 180, mu = 0.092, e = 0.98, R = 2.5e-3;
-  ImpactSetup s;
-  s.radius = R;
-  s.density = 4000;
-  s.speed = 3.9;
-  s.angle = theta;
-  s.against_wall = true;
-  // Hertz overlap of the normal impact at 3.9 m/s, E* = 65.7 GPa (Al oxide on Al alloy); the sliding
-  // results do not depend on it.
-  const double m = sphere_mass(R, 4000), e_star = 1 / ((1 - 0.23 * 0.23) / 380e9 + (1 - 0.33 * 0.33) / 70e9);
-  const double overlap = std::pow(15 * m * 3.9 * 3.9 / (16 * e_star * std::sqrt(R)), 0.4);
-  s.stiffness = m * 3.9 * 3.9 / (overlap * overlap);
-  s.pair = {damping_ratio_for(e), 2.0 / 7.0, 0.0, mu, 0.0};
+  const double theta = GetParam() * M_PI / 180, mu = chung_ooi_friction, e = chung_ooi_restitution, R = chung_ooi_radius;
+  const ImpactSetup s = chung_ooi_oblique_impact(theta, damping_ratio_for(e));
   const ImpactMeasurement r = measure_impact(s);
   const double v_n = 3.9 * std::cos(theta), v_t = 3.9 * std::sin(theta);
   const double e_t = 1 - mu * (1 + e) / std::tan(theta);

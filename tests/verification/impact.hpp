@@ -29,6 +29,30 @@ struct ImpactSetup {
 
 inline double sphere_mass(double radius, double density) { return density * 4.0 / 3.0 * M_PI * radius * radius * radius; }
 
+// Chung & Ooi (2011) test 4: an aluminium oxide sphere (R 2.5 mm, 4000 kg/m³)
+// hitting an aluminium alloy plane at 3.9 m/s, θ from the normal, no spin,
+// μ = 0.092, e = 0.98. The stiffness reaches the Hertz overlap of the normal
+// impact at 3.9 m/s (E* = 65.7 GPa); the sliding-regime results do not
+// depend on it.
+constexpr double chung_ooi_friction = 0.092, chung_ooi_restitution = 0.98, chung_ooi_radius = 2.5e-3;
+
+
+inline ImpactSetup chung_ooi_oblique_impact(double theta, double damping_ratio)
+{
+  ImpactSetup s;
+  s.radius = chung_ooi_radius;
+  s.density = 4000;
+  s.speed = 3.9;
+  s.angle = theta;
+  s.against_wall = true;
+  const double m = sphere_mass(s.radius, s.density);
+  const double e_star = 1 / ((1 - 0.23 * 0.23) / 380e9 + (1 - 0.33 * 0.33) / 70e9);
+  const double overlap = std::pow(15 * m * 3.9 * 3.9 / (16 * e_star * std::sqrt(s.radius)), 0.4);
+  s.stiffness = m * 3.9 * 3.9 / (overlap * overlap);
+  s.pair = {damping_ratio, 2.0 / 7.0, 0.0, chung_ooi_friction, 0.0};
+  return s;
+}
+
 inline ImpactMeasurement measure_impact(const ImpactSetup& s)
 {
   const double m = sphere_mass(s.radius, s.density);
