@@ -56,7 +56,6 @@ public:
 
   const NeighborList& list() const { return current_; }
   NeighborList& list() { return current_; }
-  const CellGrid& grid() const { return grid_; }
   long long rebuild_count() const { return rebuilds_; }
   Real skin() const { return skin_; }
 

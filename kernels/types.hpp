@@ -26,11 +26,6 @@ using Real = double;
 
 template <class T>
 using View = Kokkos::View<T, DeviceType>;
-template <class T>
-using HostMirror = typename View<T>::HostMirror;
-// Read-only gathers: on GPUs RandomAccess maps to the texture cache.
-template <class T>
-using ConstRandomView = Kokkos::View<const T, DeviceType, Kokkos::MemoryTraits<Kokkos::RandomAccess>>;
 
 using RangePolicy = Kokkos::RangePolicy<ExecutionSpace>;
 

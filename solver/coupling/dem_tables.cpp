@@ -40,29 +40,23 @@ AnalyticWall wall_of(const scene::Scene& scene, WallShape shape, const scene::Ve
 
 }  // namespace
 
-View<AnalyticWall*> upload_walls(const scene::Scene& scene, std::vector<std::string>& names)
+View<AnalyticWall*> upload_walls(const scene::Scene& scene)
 {
   std::vector<AnalyticWall> walls;
-  names.clear();
   for (const auto& p : scene.plane_walls) {
     walls.push_back(wall_of(scene, WallShape::plane, p.point, p.normal, 0, false, p.material));
-    names.push_back(p.name);
   }
   for (const auto& c : scene.cylinder_walls) {
     walls.push_back(wall_of(scene, WallShape::cylinder, c.point, c.axis, c.radius, c.media_inside, c.material));
-    names.push_back(c.name);
   }
   if (scene.domain && scene.domain_wall_material) {
     const auto& d = *scene.domain;
-    const char* axis = "xyz";
     for (int k = 0; k < 3; ++k) {
       scene::Vector3 normal{0, 0, 0};
       normal[k] = 1;
       walls.push_back(wall_of(scene, WallShape::plane, d.lower, normal, 0, false, *scene.domain_wall_material));
-      names.push_back(std::string("domain_") + axis[k] + "_lower");
       normal[k] = -1;
       walls.push_back(wall_of(scene, WallShape::plane, d.upper, normal, 0, false, *scene.domain_wall_material));
-      names.push_back(std::string("domain_") + axis[k] + "_upper");
     }
   }
   View<AnalyticWall*> device("millsim::walls", walls.size());

@@ -12,8 +12,8 @@ namespace millsim::coupling {
 MaterialPairTable upload_material_pairs(const scene::Scene& scene);
 
 // The scene's plane and cylinder walls, plus the six faces of the domain when
-// domain.wall_material is set. Names in the same order.
-View<AnalyticWall*> upload_walls(const scene::Scene& scene, std::vector<std::string>& names);
+// domain.wall_material is set.
+View<AnalyticWall*> upload_walls(const scene::Scene& scene);
 
 std::vector<long long> download_counts(const View<long long*>& counts);
 

@@ -30,7 +30,7 @@ std::string percent(double ratio)
 DemModel::DemModel(const scene::Scene& scene, ParticleState& state)
     : search_(grid_for(scene, state.size()), scene.contact.skin_ratio * 0.5 * scene.particles->largest_diameter(), state.size()),
       pairs_(coupling::upload_material_pairs(scene)),
-      walls_device_(coupling::upload_walls(scene, wall_names_)),
+      walls_device_(coupling::upload_walls(scene)),
       max_overlap_ratio_(scene.contact.max_overlap_ratio),
       domain_(*scene.domain)
 {

@@ -30,12 +30,8 @@ public:
   const ContactSummary& last_wall_contacts() const { return walls_; }
   long long rebuild_count() const { return search_.rebuild_count(); }
   std::vector<long long> collision_counts() const;
-  const CollisionSpectrum& spectrum() const { return spectrum_; }
-  const std::vector<std::string>& wall_names() const { return wall_names_; }
 
 private:
-  // Declared before walls_device_: the constructor fills it while uploading them.
-  std::vector<std::string> wall_names_;
   ContactSearch search_;
   MaterialPairTable pairs_;
   View<AnalyticWall*> walls_device_;

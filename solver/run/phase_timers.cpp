@@ -27,13 +27,6 @@ void PhaseTimers::add(const std::string& phase, double seconds)
   phases_.emplace_back(phase, seconds);
 }
 
-double PhaseTimers::total() const
-{
-  double sum = 0;
-  for (const auto& p : phases_) sum += p.second;
-  return sum;
-}
-
 void PhaseTimers::print_table(std::ostream& out, double wall_time) const
 {
   char line[128];

@@ -30,7 +30,6 @@ public:
   Scope measure(std::string phase) { return Scope(*this, std::move(phase)); }
   void add(const std::string& phase, double seconds);
   const std::vector<std::pair<std::string, double>>& phases() const { return phases_; }
-  double total() const;
   void print_table(std::ostream& out, double wall_time) const;
 
 private:
