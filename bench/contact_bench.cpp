@@ -72,11 +72,14 @@ void contact_forces(benchmark::State& state, Real spacing)
   CollisionSpectrum spectrum{1e-15, 10, View<long long*>("bench::spectrum", 160)};
   long long contacts = 0;
   for (auto _ : state) {
-    contacts = particle_contact_forces(bed.state, search.list(), pairs, 1e-6, spectrum).touching_slots;
+    contacts = particle_contact_forces(bed.state, search.list(), pairs, 1e-6, spectrum).touching_pairs;
   }
+  int listed = 0;
+  Kokkos::deep_copy(listed, Kokkos::subview(search.list().offsets, bed.state.size()));
   state.SetItemsProcessed(state.iterations() * state.range(0));
-  state.counters["contacts_per_particle"] = static_cast<double>(contacts) / state.range(0);
-  state.counters["listed_per_particle"] = static_cast<double>(search.list().partner.extent(0)) / state.range(0) / 1.2;
+  // Coordination number: each touching pair gives a contact to both spheres.
+  state.counters["contacts_per_particle"] = 2.0 * static_cast<double>(contacts) / state.range(0);
+  state.counters["listed_pairs_per_particle"] = static_cast<double>(listed) / state.range(0);
 }
 
 void ParticleContactForces(benchmark::State& state) { contact_forces(state, 0.99); }

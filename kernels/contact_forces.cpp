@@ -62,88 +62,113 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
   const auto w = state.angular_velocity;
   const auto force = state.force;
   const auto torque = state.torque;
-  const auto radius = state.radius;
   const auto mass = state.mass;
   const auto inertia = state.inertia;
   const auto stiffness = state.stiffness_factor;
   const auto material = state.material;
-  const auto id = state.id;
   const auto offsets = list.offsets;
-  const auto partner = list.partner;
-  const auto spring = list.spring;
-  const auto touching = list.touching;
+  const auto slots = list.slots;
+  const auto cell_start = list.cell_start;
+  const CellColouring colouring = list.colouring;
   const auto counts = spectrum.counts;
   const Real log_lowest = std::log10(spectrum.lowest_energy);
   const Real bins_per_decade = spectrum.bins_per_decade;
   const int last_bin = static_cast<int>(counts.extent(0)) - 1;
 
-  ContactSums sums;
-  Kokkos::parallel_reduce(
-      "millsim::particle_contact_forces", balanced_range(state.size()),
-      KOKKOS_LAMBDA(const int i, ContactSums& acc) {
-        const Vec3 x_i = row(x, i), v_i = row(v, i), w_i = row(w, i);
-        const Real r_i = x(i, 3);
-        Vec3 f{0, 0, 0}, t{0, 0, 0};
-        for (int s = offsets(i); s < offsets(i + 1); ++s) {
-          const int j = partner(s);
-          // Position and radius of the partner come in one 32-byte row.
-          const Vec3 d = x_i - row(x, j);
-          const Real reach = r_i + x(j, 3);
-          const Real distance2 = dot(d, d);
-          // Most listed pairs are within the skin but apart: decide on the
-          // squared distance, and touch their history only if they were in contact.
-          if (!(distance2 < reach * reach) || distance2 == 0) {
-            if (touching(s)) {
-              touching(s) = 0;
-              for (int k = 0; k < 3; ++k) spring(s, k) = 0;
+  Kokkos::parallel_for(
+      "millsim::clear_contact_forces", range(state.size()), KOKKOS_LAMBDA(const int i) {
+        for (int d = 0; d < 3; ++d) force(i, d) = torque(i, d) = 0;
+      });
+
+  ContactSums total;
+  for (int colour = 0; colour < colouring.colours(); ++colour) {
+    ContactSums sums;
+    Kokkos::parallel_reduce(
+        "millsim::particle_contact_forces", balanced_range(colouring.size(colour)),
+        KOKKOS_LAMBDA(const int q, ContactSums& acc) {
+          int first_cell, last_cell;
+          colouring.unit(colour, q, first_cell, last_cell);
+          for (int i = cell_start(first_cell); i < cell_start(last_cell); ++i) {
+            const Vec3 x_i = row(x, i), v_i = row(v, i), w_i = row(w, i);
+            const Real r_i = x(i, 3), m_i = mass(i), s_i = stiffness(i);
+            Vec3 f{0, 0, 0}, t{0, 0, 0};
+            for (int s = offsets(i); s < offsets(i + 1); ++s) {
+              PairSlot& slot = slots(s);
+              const int j = slot.partner();
+              // Position and radius of the partner come in one 32-byte row.
+              const Vec3 d = x_i - row(x, j);
+              const Real r_j = x(j, 3);
+              const Real reach = r_i + r_j;
+              const Real distance2 = dot(d, d);
+              // Most listed pairs are within the skin but apart: decide on the
+              // squared distance, and touch their history only if they were in contact.
+              if (!(distance2 < reach * reach) || distance2 == 0) {
+                if (slot.touching()) {
+                  slot.set_touching(false);
+                  for (int k = 0; k < 3; ++k) slot.spring[k] = 0;
+                }
+                continue;
+              }
+              const Real distance = math::sqrt(distance2);
+              const Real overlap = reach - distance;
+              // m* = m_i m_j/(m_i + m_j) and k_n = s_i s_j/(s_i + s_j) (series
+              // springs) with one division between them.
+              const Real m_j = mass(j), s_j = stiffness(j);
+              const Real m_sum = m_i + m_j, s_sum = s_i + s_j;
+              const Real inverse = 1 / (m_sum * s_sum);
+              ContactGeometry g;
+              g.normal = (1 / distance) * d;
+              g.overlap = overlap;
+              g.effective_mass = m_i * m_j * s_sum * inverse;
+              g.radius_i = r_i;
+              g.radius_j = r_j;
+              g.inertia_i = inertia(i);
+              g.inertia_j = inertia(j);
+              const Real k_n = s_i * s_j * m_sum * inverse;
+              Vec3 xi{slot.spring[0], slot.spring[1], slot.spring[2]};
+              const ContactResult r =
+                  linear_contact(law_parameters(pairs(material(i), material(j)), k_n), g, v_i, w_i, row(v, j), row(w, j), dt, xi);
+              slot.spring[0] = static_cast<float>(xi.x);
+              slot.spring[1] = static_cast<float>(xi.y);
+              slot.spring[2] = static_cast<float>(xi.z);
+              f = f + r.force;
+              t = t + r.torque_i;
+              // Newton's third law. No other thread writes to j: the colouring.
+              force(j, 0) -= r.force.x;
+              force(j, 1) -= r.force.y;
+              force(j, 2) -= r.force.z;
+              torque(j, 0) += r.torque_j.x;
+              torque(j, 1) += r.torque_j.y;
+              torque(j, 2) += r.torque_j.z;
+              // Impact: the first step of overlap.
+              if (!slot.touching()) {
+                const Real energy = Real(0.5) * g.effective_mass * r.normal_velocity * r.normal_velocity;
+                const Real position = energy > 0 ? (math::log10(energy) - log_lowest) * bins_per_decade : Real(-1);
+                if (position >= 0) {  // below the lowest edge: not counted (paper: lower limit 1e-15 J)
+                  const int bin = position < last_bin ? static_cast<int>(position) : last_bin;
+                  Kokkos::atomic_increment(&counts(bin));
+                }
+              }
+              slot.set_touching(true);
+              acc.touching += 1;
+              const Real ratio = overlap / (r_i < r_j ? r_i : r_j);
+              if (ratio > acc.max_ratio) {
+                acc.max_ratio = ratio;
+                acc.worst = i;
+              }
             }
-            continue;
+            force(i, 0) += f.x;
+            force(i, 1) += f.y;
+            force(i, 2) += f.z;
+            torque(i, 0) += t.x;
+            torque(i, 1) += t.y;
+            torque(i, 2) += t.z;
           }
-          const Real distance = math::sqrt(distance2);
-          const Real overlap = reach - distance;
-          ContactGeometry g;
-          g.normal = (1 / distance) * d;
-          g.overlap = overlap;
-          g.effective_mass = mass(i) * mass(j) / (mass(i) + mass(j));
-          g.effective_radius = radius(i) * radius(j) / (radius(i) + radius(j));
-          g.effective_inertia = inertia(i) * inertia(j) / (inertia(i) + inertia(j));
-          g.radius_i = radius(i);
-          g.radius_j = radius(j);
-          const Real k_n = stiffness(i) * stiffness(j) / (stiffness(i) + stiffness(j));
-          Vec3 xi{spring(s, 0), spring(s, 1), spring(s, 2)};
-          const ContactResult r = linear_contact(law_parameters(pairs(material(i), material(j)), k_n), g, v_i, w_i, row(v, j), row(w, j), dt, xi);
-          spring(s, 0) = xi.x;
-          spring(s, 1) = xi.y;
-          spring(s, 2) = xi.z;
-          f = f + r.force;
-          t = t + r.torque;
-          // Impact: first step of overlap. Each pair is listed from both sides;
-          // the side with the lower id counts it.
-          if (touching(s) == 0 && id(i) < id(j)) {
-            const Real energy = Real(0.5) * g.effective_mass * r.normal_velocity * r.normal_velocity;
-            const Real position = energy > 0 ? (math::log10(energy) - log_lowest) * bins_per_decade : Real(-1);
-            if (position >= 0) {  // below the lowest edge: not counted (paper: lower limit 1e-15 J)
-              const int bin = position < last_bin ? static_cast<int>(position) : last_bin;
-              Kokkos::atomic_increment(&counts(bin));
-            }
-          }
-          touching(s) = 1;
-          acc.touching += 1;
-          const Real ratio = overlap / (radius(i) < radius(j) ? radius(i) : radius(j));
-          if (ratio > acc.max_ratio) {
-            acc.max_ratio = ratio;
-            acc.worst = i;
-          }
-        }
-        force(i, 0) = f.x;
-        force(i, 1) = f.y;
-        force(i, 2) = f.z;
-        torque(i, 0) = t.x;
-        torque(i, 1) = t.y;
-        torque(i, 2) = t.z;
-      },
-      Kokkos::Sum<ContactSums>(sums));
-  return {sums.max_ratio, sums.worst, sums.touching, 0};
+        },
+        Kokkos::Sum<ContactSums>(sums));
+    ContactSums::accumulate(total, sums);
+  }
+  return {total.max_ratio, total.worst, total.touching, 0};
 }
 
 int particles_near_walls(const ParticleState& state, const View<AnalyticWall*>& walls, Real margin, const View<int*>& candidates)
@@ -209,10 +234,10 @@ ContactSummary wall_contact_forces(const ParticleState& state, WallHistory& hist
           g.normal = n;
           g.overlap = overlap;
           g.effective_mass = mass(i);
-          g.effective_radius = radius(i);
-          g.effective_inertia = inertia(i);
           g.radius_i = radius(i);
           g.radius_j = 0;
+          g.inertia_i = inertia(i);
+          g.inertia_j = 0;
           const Real s_w = wall.stiffness_per_radius * radius(i) + wall.stiffness_constant;
           const Real k_n = stiffness(i) * s_w / (stiffness(i) + s_w);
           Vec3 xi{spring(i, k, 0), spring(i, k, 1), spring(i, k, 2)};
@@ -223,7 +248,7 @@ ContactSummary wall_contact_forces(const ParticleState& state, WallHistory& hist
           spring(i, k, 2) = xi.z;
           touching(i, k) = 1;
           f = f + r.force;
-          t = t + r.torque;
+          t = t + r.torque_i;
           acc.touching += 1;
           const Real ratio = overlap / radius(i);
           if (ratio > acc.max_ratio) {

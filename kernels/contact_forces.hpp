@@ -47,12 +47,13 @@ struct CollisionSpectrum {
 struct ContactSummary {
   Real max_overlap_ratio = 0;  // max δ / min(r_i, r_j) over every contact
   int worst_particle = -1;     // index of a particle in that contact
-  long long touching_slots = 0;  // particle–particle slots in contact (2 per pair)
+  long long touching_pairs = 0;  // particle–particle pairs in contact
   long long wall_contacts = 0;
 };
 
 // Sets force and torque of every particle to the sum over its neighbour-list
-// contacts; updates springs and touching flags; counts new collisions.
+// contacts (each pair evaluated once, colour class by colour class); updates
+// springs and touching flags; counts new collisions.
 ContactSummary particle_contact_forces(const ParticleState& state, NeighborList& list, const MaterialPairTable& pairs, Real dt,
                                        const CollisionSpectrum& spectrum);
 

@@ -60,9 +60,10 @@ struct CellIndexer {
   KOKKOS_INLINE_FUNCTION int cell(int ix, int iy, int iz) const { return ix + nx * (iy + ny * iz); }
 };
 
-// Calls visit(j) for every particle j != i within contact distance plus skin
-// of particle i, scanning the 27 cells around i's cell in a fixed order.
-struct NeighborCandidates {
+// Calls visit(j) for every particle j > i within contact distance plus skin
+// of particle i. Particles are sorted by cell, so those are in i's cell after
+// i and in the later of the 27 cells around it, scanned in a fixed order.
+struct LaterNeighbours {
   CellIndexer indexer;
   View<Real* [4]> x;  // x, y, z, radius
   View<int*> cell_start;
@@ -75,15 +76,16 @@ struct NeighborCandidates {
     const int ix = indexer.axis(x(i, 0), indexer.lower0, indexer.nx, out);
     const int iy = indexer.axis(x(i, 1), indexer.lower1, indexer.ny, out);
     const int iz = indexer.axis(x(i, 2), indexer.lower2, indexer.nz, out);
-    for (int cz = iz - 1; cz <= iz + 1; ++cz) {
-      if (cz < 0 || cz >= indexer.nz) continue;
+    const int own = indexer.cell(ix, iy, iz);
+    for (int cz = iz; cz <= iz + 1; ++cz) {
+      if (cz >= indexer.nz) continue;
       for (int cy = iy - 1; cy <= iy + 1; ++cy) {
         if (cy < 0 || cy >= indexer.ny) continue;
         for (int cx = ix - 1; cx <= ix + 1; ++cx) {
           if (cx < 0 || cx >= indexer.nx) continue;
           const int c = indexer.cell(cx, cy, cz);
-          for (int j = cell_start(c); j < cell_start(c + 1); ++j) {
-            if (j == i) continue;
+          if (c < own) continue;  // earlier cells hold only j < i
+          for (int j = c == own ? i + 1 : cell_start(c); j < cell_start(c + 1); ++j) {
             const Real dx = x(i, 0) - x(j, 0), dy = x(i, 1) - x(j, 1), dz = x(i, 2) - x(j, 2);
             const Real reach = x(i, 3) + x(j, 3) + skin;
             if (dx * dx + dy * dy + dz * dz < reach * reach) visit(j);
@@ -117,9 +119,7 @@ NeighborList allocate_list(std::size_t particles, std::size_t slots)
 {
   NeighborList list;
   list.offsets = View<int*>("millsim::neighbor_offsets", particles + 1);
-  list.partner = View<int*>("millsim::neighbor_partner", slots);
-  list.spring = View<Real* [3]>("millsim::neighbor_spring", slots);
-  list.touching = View<std::uint8_t*>("millsim::neighbor_touching", slots);
+  list.slots = View<PairSlot*>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millsim::neighbor_slots"), slots);
   return list;
 }
 
@@ -138,8 +138,7 @@ ContactSearch::ContactSearch(const CellGrid& grid, Real skin, std::size_t partic
       scratch_position_("millsim::scratch_position", particle_count),
       scratch_scalar_("millsim::scratch_scalar", particle_count),
       scratch_int_("millsim::scratch_int", particle_count),
-      counts_("millsim::neighbor_counts", particle_count + 1),
-      previous_id_("millsim::previous_id", particle_count)
+      counts_("millsim::neighbor_counts", particle_count + 1)
 {
   if (particle_count >= (std::size_t(1) << 31)) throw std::length_error("more than 2^31 particles");
   // Force the first call to rebuild: references far away.
@@ -189,8 +188,7 @@ int ContactSearch::rebuild(ParticleState& state, WallHistory& walls)
   Kokkos::parallel_for(
       "millsim::permutation", range(n), KOKKOS_LAMBDA(const int i) { permutation(i) = static_cast<int>(keys(i) & 0xffffffffu); });
 
-  // 2. Reorder every per-particle field (keeping the old ids for step 4).
-  Kokkos::deep_copy(previous_id_, state.id);
+  // 2. Reorder every per-particle field.
   permute_rows(state.position, scratch_position_, permutation);
   permute_rows(state.velocity, scratch_vector_, permutation);
   permute_rows(state.angular_velocity, scratch_vector_, permutation);
@@ -241,10 +239,8 @@ int ContactSearch::rebuild(ParticleState& state, WallHistory& walls)
   // 4. Neighbour list: count, prefix sum, fill.
   std::swap(previous_, current_);
   const Real skin = skin_;
-  const auto radius = state.radius;
-  const auto id = state.id;
   const auto counts = counts_;
-  const NeighborCandidates for_each_candidate{indexer, x, cell_start, skin};
+  const LaterNeighbours for_each_candidate{indexer, x, cell_start, skin};
   Kokkos::parallel_for(
       "millsim::neighbor_count", range(n), KOKKOS_LAMBDA(const int i) {
         int count = 0;
@@ -260,7 +256,7 @@ int ContactSearch::rebuild(ParticleState& state, WallHistory& walls)
         sum += c;
       },
       total);
-  if (current_.partner.extent(0) < static_cast<std::size_t>(total)) {
+  if (current_.slots.extent(0) < static_cast<std::size_t>(total)) {
     // Grow with 20% headroom so a slowly densifying bed does not reallocate on
     // every rebuild.
     const std::size_t slots = static_cast<std::size_t>(total * 1.2) + 16;
@@ -268,30 +264,38 @@ int ContactSearch::rebuild(ParticleState& state, WallHistory& walls)
     current_ = fresh;
   }
   Kokkos::deep_copy(current_.offsets, counts);
+  current_.cell_start = cell_start_;
+  current_.colouring.nx = grid_.dims[0];
+  current_.colouring.ny = grid_.dims[1];
+  current_.colouring.nz = grid_.dims[2];
+  current_.colouring.layers = Kokkos::SpaceAccessibility<Kokkos::HostSpace, MemorySpace>::accessible;
   const NeighborList list = current_;
   const NeighborList old = previous_;
-  const bool has_history = old.partner.extent(0) > 0;
-  const auto previous_id = previous_id_;
+  const bool has_history = old.slots.extent(0) > 0;
   Kokkos::parallel_for(
       "millsim::neighbor_fill", range(n), KOKKOS_LAMBDA(const int i) {
         int s = list.offsets(i);
-        const int from = permutation(i);
+        const int from_i = permutation(i);
         for_each_candidate(i, [&](int j) {
-          list.partner(s) = j;
-          Real spring[3] = {0, 0, 0};
-          std::uint8_t touching = 0;
+          PairSlot slot{{0, 0, 0}, static_cast<std::uint32_t>(j) << 1};
           if (has_history) {
-            for (int o = old.offsets(from); o < old.offsets(from + 1); ++o) {
-              if (previous_id(old.partner(o)) == id(j)) {
-                for (int d = 0; d < 3; ++d) spring[d] = old.spring(o, d);
-                touching = old.touching(o);
+            // The old list holds the pair under the lower of the two old
+            // indices; its spring is that owner's, so negate it if the owner
+            // is now the other particle.
+            const int from_j = permutation(j);
+            const int owner = from_i < from_j ? from_i : from_j;
+            const int other = from_i < from_j ? from_j : from_i;
+            const float sign = from_i < from_j ? 1.0f : -1.0f;
+            for (int o = old.offsets(owner); o < old.offsets(owner + 1); ++o) {
+              const PairSlot& before = old.slots(o);
+              if (before.partner() == other) {
+                for (int d = 0; d < 3; ++d) slot.spring[d] = sign * before.spring[d];
+                slot.set_touching(before.touching());
                 break;
               }
             }
           }
-          for (int d = 0; d < 3; ++d) list.spring(s, d) = spring[d];
-          list.touching(s) = touching;
-          ++s;
+          list.slots(s++) = slot;
         });
       });
 

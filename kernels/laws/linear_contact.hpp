@@ -4,8 +4,9 @@
 // capped by Coulomb friction, and constant-torque rolling resistance.
 //
 // Conventions: n is the unit normal pointing from the partner (particle j or
-// the wall) to particle i; δ > 0 is the overlap; the returned force and
-// torques act on particle i. The contact ends when δ returns to zero, and the
+// the wall) to particle i; δ > 0 is the overlap; the returned force acts on
+// particle i (j gets its negative), and the torques on i and on j are both
+// returned, so that one evaluation serves both particles of a pair. The contact ends when δ returns to zero, and the
 // normal force is not clipped, so it can turn slightly attractive near the end
 // of a damped contact; this is the case for which the closed forms of
 // Kruggel-Emden et al. (2007) hold (VALIDATION.md §1), and what LAMMPS'
@@ -28,14 +29,18 @@ struct ContactGeometry {
   Vec3 normal;               // n, unit, partner → i
   Real overlap;              // δ, m
   Real effective_mass;       // m*, kg
-  Real effective_radius;     // R*, m (the lever arm of rolling resistance)
-  Real effective_inertia;    // I*, kg·m² (for limiting rolling resistance)
   Real radius_i, radius_j;   // contact-point lever arms, m (radius_j = 0 for a wall)
+  Real inertia_i, inertia_j; // kg·m² (inertia_j = 0 for a wall, which does not turn)
 };
+
+// R* = r_i r_j/(r_i + r_j) and I* likewise; the particle's own value against
+// a wall. Only rolling resistance needs them, so they are formed there.
+KOKKOS_INLINE_FUNCTION Real series(Real a, Real b) { return b > 0 ? a * b / (a + b) : a; }
 
 struct ContactResult {
   Vec3 force;              // on i, N
-  Vec3 torque;             // on i, N·m (tangential force and rolling resistance)
+  Vec3 torque_i;           // on i, N·m (tangential force and rolling resistance)
+  Vec3 torque_j;           // on the partner, N·m (meaningless for a wall)
   Real normal_force;       // signed magnitude k·δ + c·δ̇, N (negative: attractive)
   Real normal_velocity;    // v_c·n, m/s (negative while approaching)
   bool sliding;            // the Coulomb limit was reached
@@ -45,7 +50,7 @@ struct ContactResult {
 // (m, global frame) carried from step to step; it is rotated onto the current
 // tangent plane, advanced by v_t·dt, and reset to the Coulomb limit when the
 // contact slides (Cundall & Strack 1979).
-KOKKOS_INLINE_FUNCTION ContactResult linear_contact(const ContactParameters& p, const ContactGeometry& g, const Vec3& v_i,
+KOKKOS_FORCEINLINE_FUNCTION ContactResult linear_contact(const ContactParameters& p, const ContactGeometry& g, const Vec3& v_i,
                                                     const Vec3& w_i, const Vec3& v_j, const Vec3& w_j, Real dt, Vec3& spring)
 {
   const Vec3 n = g.normal;
@@ -81,8 +86,11 @@ KOKKOS_INLINE_FUNCTION ContactResult linear_contact(const ContactParameters& p, 
     spring = p.tangential_stiffness > 0 ? (-Real(1) / p.tangential_stiffness) * (f_t + c_t * v_t) : Vec3{0, 0, 0};
   }
 
-  // Torque of the tangential force about i's centre (contact point at −r_i n).
-  Vec3 torque = cross(-g.radius_i * n, f_t);
+  // Torques of the tangential force about the centres: the contact point is
+  // at −r_i n from i and at +r_j n from j, which carries −f_t, so both are
+  // −r·(n × f_t).
+  const Vec3 n_cross_f_t = cross(n, f_t);
+  Vec3 rolling{0, 0, 0};  // on i; j gets the opposite
 
   // Rolling resistance: constant torque μ_r R* |F_n| against the relative
   // rolling rotation, limited so that one step cannot reverse it (otherwise the
@@ -91,15 +99,16 @@ KOKKOS_INLINE_FUNCTION ContactResult linear_contact(const ContactParameters& p, 
   const Vec3 w_roll = w_rel - dot(w_rel, n) * n;
   const Real w_roll_size = norm(w_roll);
   if (p.rolling_friction > 0 && w_roll_size > 0) {
-    Real m_r = p.rolling_friction * g.effective_radius * (f_n > 0 ? f_n : Real(0));
-    const Real m_stop = g.effective_inertia * w_roll_size / dt;
+    Real m_r = p.rolling_friction * series(g.radius_i, g.radius_j) * (f_n > 0 ? f_n : Real(0));
+    const Real m_stop = series(g.inertia_i, g.inertia_j) * w_roll_size / dt;
     if (m_r > m_stop) m_r = m_stop;
-    torque = torque - (m_r / w_roll_size) * w_roll;
+    rolling = (-m_r / w_roll_size) * w_roll;
   }
 
   ContactResult r;
   r.force = f_n * n + f_t;
-  r.torque = torque;
+  r.torque_i = rolling - g.radius_i * n_cross_f_t;
+  r.torque_j = -rolling - g.radius_j * n_cross_f_t;
   r.normal_force = f_n;
   r.normal_velocity = v_n;
   r.sliding = sliding;

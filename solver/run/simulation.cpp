@@ -202,7 +202,7 @@ private:
     results_->write(frame);
     const double total = totals.translational_kinetic_energy + totals.rotational_kinetic_energy + totals.potential_energy;
     const double n = static_cast<double>(std::max<std::size_t>(1, world_.particles.size()));
-    const double contacts = 0.5 * static_cast<double>(pairs.touching_slots);
+    const double contacts = static_cast<double>(pairs.touching_pairs);
     timeseries_->add_row({t, static_cast<double>(step), totals.translational_kinetic_energy, totals.rotational_kinetic_energy,
                           totals.potential_energy, total, totals.momentum[0], totals.momentum[1], totals.momentum[2], totals.max_speed, contacts,
                           2 * contacts / n, static_cast<double>(walls.wall_contacts), std::max(pairs.max_overlap_ratio, walls.max_overlap_ratio),

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <random>
 #include <set>
@@ -45,19 +46,26 @@ coupling::InitialParticles random_particles(int n, unsigned seed)
   return p;
 }
 
-// Pairs (id_i, id_j) in the list, from the device.
-std::set<std::pair<int, int>> listed_pairs(const ParticleState& state, const NeighborList& list)
+// Pairs {lower id, higher id} in the list, from the device; `slots` counts
+// the slots, so that a pair listed twice shows up.
+std::set<std::pair<int, int>> listed_pairs(const ParticleState& state, const NeighborList& list, std::size_t& slots)
 {
   auto offsets = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.offsets);
-  auto partner = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.partner);
+  auto listed = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.slots);
   auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state.id);
   std::set<std::pair<int, int>> pairs;
+  slots = 0;
   for (std::size_t i = 0; i < state.size(); ++i)
-    for (int s = offsets(i); s < offsets(i + 1); ++s) pairs.insert({id(i), id(partner(s))});
+    for (int s = offsets(i); s < offsets(i + 1); ++s) {
+      const int j = listed(s).partner();
+      EXPECT_GT(j, static_cast<int>(i)) << "a half list holds each pair under its lower index";
+      pairs.insert(std::minmax(id(i), id(j)));
+      ++slots;
+    }
   return pairs;
 }
 
-TEST(ContactSearch, ListsExactlyThePairsWithinReachBothWays)
+TEST(ContactSearch, ListsExactlyThePairsWithinReachOnce)
 {
   const auto p = random_particles(600, 5);
   ParticleState state = coupling::upload_particles(p);
@@ -68,15 +76,16 @@ TEST(ContactSearch, ListsExactlyThePairsWithinReachBothWays)
   EXPECT_EQ(search.rebuild(state, walls), 0);
   std::set<std::pair<int, int>> expected;
   for (int i = 0; i < 600; ++i)
-    for (int j = 0; j < 600; ++j) {
-      if (i == j) continue;
+    for (int j = i + 1; j < 600; ++j) {
       double d2 = 0;
       for (int k = 0; k < 3; ++k) d2 += (p.position[i][k] - p.position[j][k]) * (p.position[i][k] - p.position[j][k]);
       const double reach = p.radius[i] + p.radius[j] + skin;
       if (d2 < reach * reach) expected.insert({i, j});
     }
   EXPECT_GT(expected.size(), 100u) << "the test needs pairs";
-  EXPECT_EQ(listed_pairs(state, search.list()), expected);
+  std::size_t slots = 0;
+  EXPECT_EQ(listed_pairs(state, search.list(), slots), expected);
+  EXPECT_EQ(slots, expected.size()) << "no pair listed twice";
   EXPECT_FALSE(search.needs_rebuild(state)) << "nothing moved";
 }
 
@@ -88,16 +97,19 @@ TEST(ContactSearch, SpringHistoryFollowsItsPairThroughARebuild)
   ContactSearch search(make_cell_grid(lower, upper, 2 * 1.5e-3 + skin, p.radius.size()), skin, p.radius.size());
   WallHistory walls;
   search.rebuild(state, walls);
-  // Give every listed slot a spring value made from its pair's ids.
+  // Give every listed slot a spring value made from its pair's ids: (owner,
+  // partner, 1). A pair whose owner changes in the rebuild must come back
+  // negated, (-partner, -owner, -1) seen from the new owner.
   NeighborList list = search.list();
   const auto id = state.id;
   Kokkos::parallel_for(
       "test::label_springs", range(state.size()), KOKKOS_LAMBDA(const int i) {
         for (int s = list.offsets(i); s < list.offsets(i + 1); ++s) {
-          list.spring(s, 0) = id(i);
-          list.spring(s, 1) = id(list.partner(s));
-          list.spring(s, 2) = 1;
-          list.touching(s) = 1;
+          PairSlot& slot = list.slots(s);
+          slot.spring[0] = static_cast<float>(id(i));  // ids below 2^24: exact in a float
+          slot.spring[1] = static_cast<float>(id(slot.partner()));
+          slot.spring[2] = 1;
+          slot.set_touching(true);
         }
       });
   // Move every particle by less than half the skin along x (so every listed
@@ -108,18 +120,25 @@ TEST(ContactSearch, SpringHistoryFollowsItsPairThroughARebuild)
   ASSERT_TRUE(search.needs_rebuild(state));
   search.rebuild(state, walls);
   auto offsets = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), search.list().offsets);
-  auto partner = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), search.list().partner);
-  auto spring = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), search.list().spring);
+  auto listed = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), search.list().slots);
   auto ids = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state.id);
-  int carried = 0;
+  int carried = 0, flipped = 0;
   for (std::size_t i = 0; i < state.size(); ++i)
     for (int s = offsets(i); s < offsets(i + 1); ++s) {
-      if (spring(s, 2) == 0) continue;  // a pair that came into reach: no history
+      const PairSlot& slot = listed(s);
+      if (slot.spring[2] == 0) {  // a pair that came into reach: no history
+        EXPECT_FALSE(slot.touching());
+        continue;
+      }
       ++carried;
-      EXPECT_EQ(spring(s, 0), ids(i));
-      EXPECT_EQ(spring(s, 1), ids(partner(s)));
+      EXPECT_TRUE(slot.touching());
+      const float sign = slot.spring[2];
+      if (sign < 0) ++flipped;
+      EXPECT_EQ(sign * slot.spring[0], sign > 0 ? ids(i) : ids(slot.partner()));
+      EXPECT_EQ(sign * slot.spring[1], sign > 0 ? ids(slot.partner()) : ids(i));
     }
   EXPECT_GT(carried, 100);
+  EXPECT_GT(flipped, 0) << "the test must include pairs whose owner changed";
   auto first_id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state.id);
   bool reordered = false;
   for (std::size_t i = 0; i < state.size(); ++i) reordered = reordered || first_id(i) != static_cast<int>(i);

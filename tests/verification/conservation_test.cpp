@@ -77,7 +77,7 @@ TEST(Conservation, EnergyOfAnUndampedFrictionlessPackingDriftsLessThan1e4)
     if (s % 1000 == 0) worst = std::max(worst, std::abs(total_energy(h, walls) - e0) / e0);
   }
   EXPECT_LT(worst, 1e-4) << "relative energy change over 1e4 steps";
-  EXPECT_GT(h.last_pairs().touching_slots, 2 * 700) << "the packing stays dense (about 12 contacts per sphere)";
+  EXPECT_GT(h.last_pairs().touching_pairs, 700) << "the packing stays dense (about 12 contacts per sphere)";
 }
 
 TEST(Conservation, LinearMomentumOfAWallFreeSystemIsConservedToRoundOff)
