@@ -92,7 +92,8 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
             const Vec3 x_i = row(x, i), v_i = row(v, i), w_i = row(w, i);
             const Real r_i = x(i, 3), m_i = mass(i), s_i = stiffness(i);
             Vec3 f{0, 0, 0}, t{0, 0, 0};
-            for (int s = offsets(i); s < offsets(i + 1); ++s) {
+            const int slot_end = offsets(i + 1);
+            for (int s = offsets(i); s < slot_end; ++s) {
               PairSlot& slot = slots(s);
               const int j = slot.partner();
               // Position and radius of the partner come in one 32-byte row.
@@ -207,8 +208,7 @@ ContactSummary wall_contact_forces(const ParticleState& state, WallHistory& hist
   const auto inertia = state.inertia;
   const auto stiffness = state.stiffness_factor;
   const auto material = state.material;
-  const auto spring = history.spring;
-  const auto touching = history.touching;
+  const auto history_of = history.contact;
   const int wall_count = static_cast<int>(walls.extent(0));
 
   ContactSums sums;
@@ -223,10 +223,10 @@ ContactSummary wall_contact_forces(const ParticleState& state, WallHistory& hist
           Vec3 n;
           const Real gap = wall_gap(wall, x_i, n);
           const Real overlap = radius(i) - gap;
+          WallContact& h = history_of(i, k);
           if (!(overlap > 0)) {
-            if (touching(i, k)) {  // write the history only when a contact ends
-              touching(i, k) = 0;
-              for (int c = 0; c < 3; ++c) spring(i, k, c) = 0;
+            if (h.touching) {  // write the history only when a contact ends
+              h = WallContact{{0, 0, 0}, 0};
             }
             continue;
           }
@@ -240,13 +240,10 @@ ContactSummary wall_contact_forces(const ParticleState& state, WallHistory& hist
           g.inertia_j = 0;
           const Real s_w = wall.stiffness_per_radius * radius(i) + wall.stiffness_constant;
           const Real k_n = stiffness(i) * s_w / (stiffness(i) + s_w);
-          Vec3 xi{spring(i, k, 0), spring(i, k, 1), spring(i, k, 2)};
+          Vec3 xi{h.spring[0], h.spring[1], h.spring[2]};
           const ContactResult r =
               linear_contact(law_parameters(pairs(material(i), wall.material), k_n), g, v_i, w_i, Vec3{0, 0, 0}, Vec3{0, 0, 0}, dt, xi);
-          spring(i, k, 0) = xi.x;
-          spring(i, k, 1) = xi.y;
-          spring(i, k, 2) = xi.z;
-          touching(i, k) = 1;
+          h = WallContact{{static_cast<float>(xi.x), static_cast<float>(xi.y), static_cast<float>(xi.z)}, 1};
           f = f + r.force;
           t = t + r.torque_i;
           acc.touching += 1;

@@ -96,23 +96,32 @@ struct LaterNeighbours {
   }
 };
 
-template <class ViewType, class Scratch>
-void permute_rows(const ViewType& field, const Scratch& scratch, const View<int*>& permutation)
+// Reorders field (rank 1 or 2, at most 32 bytes per particle) by
+// permutation (new index → old index) through the scratch memory.
+template <class Field>
+void permute(const Field& field, const View<Real* [4]>& scratch, const View<int*>& permutation)
 {
+  using Value = typename Field::non_const_value_type;
+  const int n = static_cast<int>(permutation.extent(0));
+  const int width = Field::rank == 1 ? 1 : static_cast<int>(field.extent(1));
+  if (sizeof(Value) * width > sizeof(Real) * 4) throw std::logic_error("permute: field wider than the scratch");
+  const Kokkos::View<Value*, DeviceType, Kokkos::MemoryTraits<Kokkos::Unmanaged>> buffer(reinterpret_cast<Value*>(scratch.data()),
+                                                                                      static_cast<std::size_t>(n) * width);
   Kokkos::parallel_for(
-      "millsim::permute", range(permutation.extent(0)), KOKKOS_LAMBDA(const int i) {
+      "millsim::permute_gather", range(n), KOKKOS_LAMBDA(const int i) {
         const int from = permutation(i);
-        for (std::size_t c = 0; c < field.extent(1); ++c) scratch(i, c) = field(from, c);
+        if constexpr (Field::rank == 1)
+          buffer(i) = field(from);
+        else
+          for (int c = 0; c < width; ++c) buffer(i * width + c) = field(from, c);
       });
-  Kokkos::deep_copy(field, Kokkos::subview(scratch, std::make_pair(std::size_t(0), field.extent(0)), Kokkos::ALL));
-}
-
-template <class ViewType, class Scratch>
-void permute_scalars(const ViewType& field, const Scratch& scratch, const View<int*>& permutation)
-{
   Kokkos::parallel_for(
-      "millsim::permute", range(permutation.extent(0)), KOKKOS_LAMBDA(const int i) { scratch(i) = field(permutation(i)); });
-  Kokkos::deep_copy(field, scratch);
+      "millsim::permute_store", range(n), KOKKOS_LAMBDA(const int i) {
+        if constexpr (Field::rank == 1)
+          field(i) = buffer(i);
+        else
+          for (int c = 0; c < width; ++c) field(i, c) = buffer(i * width + c);
+      });
 }
 
 NeighborList allocate_list(std::size_t particles, std::size_t slots)
@@ -129,16 +138,12 @@ ContactSearch::ContactSearch(const CellGrid& grid, Real skin, std::size_t partic
     : grid_(grid),
       skin_(skin),
       reference_position_("millsim::reference_position", particle_count),
-      keys_("millsim::cell_keys", particle_count),
       permutation_("millsim::permutation", particle_count),
       cell_start_("millsim::cell_start", static_cast<std::size_t>(grid.cell_count()) + 1),
       current_(allocate_list(particle_count, 0)),
-      previous_(allocate_list(particle_count, 0)),
-      scratch_vector_("millsim::scratch_vector", particle_count),
-      scratch_position_("millsim::scratch_position", particle_count),
-      scratch_scalar_("millsim::scratch_scalar", particle_count),
-      scratch_int_("millsim::scratch_int", particle_count),
-      counts_("millsim::neighbor_counts", particle_count + 1)
+      scratch_(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millsim::search_scratch"), particle_count),
+      counts_("millsim::neighbor_counts", particle_count + 1),
+      carried_offsets_("millsim::carried_offsets", particle_count + 1)
 {
   if (particle_count >= (std::size_t(1) << 31)) throw std::length_error("more than 2^31 particles");
   // Force the first call to rebuild: references far away.
@@ -167,10 +172,11 @@ int ContactSearch::rebuild(ParticleState& state, WallHistory& walls)
   const int n = static_cast<int>(state.size());
   const CellIndexer indexer(grid_);
   const auto x = state.position;
-  const auto keys = keys_;
 
   // 1. Key = cell << 32 | index: a total order, so the sort (and with it every
   //    later result) is the same on any thread count or backend.
+  const Kokkos::View<std::uint64_t*, DeviceType, Kokkos::MemoryTraits<Kokkos::Unmanaged>> keys(
+      reinterpret_cast<std::uint64_t*>(scratch_.data()), static_cast<std::size_t>(n));
   int outside = 0;
   Kokkos::parallel_reduce(
       "millsim::cell_keys", range(n),
@@ -183,43 +189,12 @@ int ContactSearch::rebuild(ParticleState& state, WallHistory& walls)
         keys(i) = (static_cast<std::uint64_t>(indexer.cell(ix, iy, iz)) << 32) | static_cast<std::uint64_t>(i);
       },
       outside);
-  Kokkos::sort(keys_);
+  Kokkos::sort(keys);
   const auto permutation = permutation_;
   Kokkos::parallel_for(
       "millsim::permutation", range(n), KOKKOS_LAMBDA(const int i) { permutation(i) = static_cast<int>(keys(i) & 0xffffffffu); });
 
-  // 2. Reorder every per-particle field.
-  permute_rows(state.position, scratch_position_, permutation);
-  permute_rows(state.velocity, scratch_vector_, permutation);
-  permute_rows(state.angular_velocity, scratch_vector_, permutation);
-  permute_rows(state.force, scratch_vector_, permutation);
-  permute_rows(state.torque, scratch_vector_, permutation);
-  permute_scalars(state.radius, scratch_scalar_, permutation);
-  permute_scalars(state.mass, scratch_scalar_, permutation);
-  permute_scalars(state.inertia, scratch_scalar_, permutation);
-  permute_scalars(state.stiffness_factor, scratch_scalar_, permutation);
-  permute_scalars(state.material, scratch_int_, permutation);
-  permute_scalars(state.id, scratch_int_, permutation);
-  // Wall history, one wall at a time through the per-particle scratch.
-  for (std::size_t k = 0; k < walls.spring.extent(1); ++k) {
-    const auto spring = walls.spring;
-    const auto touching = walls.touching;
-    const auto scratch_spring = scratch_vector_;
-    const auto scratch_touching = scratch_int_;
-    Kokkos::parallel_for(
-        "millsim::gather_wall_history", range(n), KOKKOS_LAMBDA(const int i) {
-          const int from = permutation(i);
-          scratch_touching(i) = touching(from, k);
-          for (int d = 0; d < 3; ++d) scratch_spring(i, d) = spring(from, k, d);
-        });
-    Kokkos::parallel_for(
-        "millsim::store_wall_history", range(n), KOKKOS_LAMBDA(const int i) {
-          touching(i, k) = scratch_touching(i);
-          for (int d = 0; d < 3; ++d) spring(i, k, d) = scratch_spring(i, d);
-        });
-  }
-
-  // 3. Cell ranges: particles of cell c are cell_start(c) .. cell_start(c+1)-1,
+  // 2. Cell ranges: particles of cell c are cell_start(c) .. cell_start(c+1)-1,
   //    found by binary search in the sorted keys (empty cells give empty ranges).
   const auto cell_start = cell_start_;
   const int cells = grid_.cell_count();
@@ -236,8 +211,48 @@ int ContactSearch::rebuild(ParticleState& state, WallHistory& walls)
         cell_start(c) = lo;
       });
 
-  // 4. Neighbour list: count, prefix sum, fill.
-  std::swap(previous_, current_);
+  // 3. Reorder every per-particle field and the wall history (the keys in
+  //    the scratch are no longer needed).
+  permute(state.position, scratch_, permutation);
+  permute(state.velocity, scratch_, permutation);
+  permute(state.angular_velocity, scratch_, permutation);
+  permute(state.force, scratch_, permutation);
+  permute(state.torque, scratch_, permutation);
+  permute(state.radius, scratch_, permutation);
+  permute(state.mass, scratch_, permutation);
+  permute(state.inertia, scratch_, permutation);
+  permute(state.stiffness_factor, scratch_, permutation);
+  permute(state.material, scratch_, permutation);
+  permute(state.id, scratch_, permutation);
+  for (std::size_t k = 0; k < walls.contact.extent(1); ++k) permute(Kokkos::subview(walls.contact, Kokkos::ALL, k), scratch_, permutation);
+
+  // 4. Set aside the history of the pairs in contact (old order): a pair out
+  //    of contact has a zero spring, so only these carry anything over.
+  const NeighborList old = current_;
+  const auto carried_offsets = carried_offsets_;
+  int carried_total = 0;
+  Kokkos::parallel_scan(
+      "millsim::carried_offsets", Kokkos::RangePolicy<ExecutionSpace>(0, n + 1),
+      KOKKOS_LAMBDA(const int i, int& sum, const bool final) {
+        int c = 0;
+        if (i < n)
+          for (int o = old.offsets(i); o < old.offsets(i + 1); ++o) c += old.slots(o).touching() ? 1 : 0;
+        if (final) carried_offsets(i) = sum;
+        sum += c;
+      },
+      carried_total);
+  if (carried_.extent(0) < static_cast<std::size_t>(carried_total))
+    carried_ = View<PairSlot*>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millsim::carried_history"),
+                               static_cast<std::size_t>(carried_total * 1.2) + 16);
+  const auto carried = carried_;
+  Kokkos::parallel_for(
+      "millsim::carry_history", range(n), KOKKOS_LAMBDA(const int i) {
+        int to = carried_offsets(i);
+        for (int o = old.offsets(i); o < old.offsets(i + 1); ++o)
+          if (old.slots(o).touching()) carried(to++) = old.slots(o);
+      });
+
+  // 5. Neighbour list: count, prefix sum, fill (over the old list's memory).
   const Real skin = skin_;
   const auto counts = counts_;
   const LaterNeighbours for_each_candidate{indexer, x, cell_start, skin};
@@ -258,10 +273,10 @@ int ContactSearch::rebuild(ParticleState& state, WallHistory& walls)
       total);
   if (current_.slots.extent(0) < static_cast<std::size_t>(total)) {
     // Grow with 20% headroom so a slowly densifying bed does not reallocate on
-    // every rebuild.
+    // every rebuild; the old slots are released first.
     const std::size_t slots = static_cast<std::size_t>(total * 1.2) + 16;
-    NeighborList fresh = allocate_list(n, slots);
-    current_ = fresh;
+    current_.slots = View<PairSlot*>();
+    current_.slots = View<PairSlot*>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millsim::neighbor_slots"), slots);
   }
   Kokkos::deep_copy(current_.offsets, counts);
   current_.cell_start = cell_start_;
@@ -270,29 +285,24 @@ int ContactSearch::rebuild(ParticleState& state, WallHistory& walls)
   current_.colouring.nz = grid_.dims[2];
   current_.colouring.layers = Kokkos::SpaceAccessibility<Kokkos::HostSpace, MemorySpace>::accessible;
   const NeighborList list = current_;
-  const NeighborList old = previous_;
-  const bool has_history = old.slots.extent(0) > 0;
   Kokkos::parallel_for(
       "millsim::neighbor_fill", range(n), KOKKOS_LAMBDA(const int i) {
         int s = list.offsets(i);
         const int from_i = permutation(i);
         for_each_candidate(i, [&](int j) {
           PairSlot slot{{0, 0, 0}, static_cast<std::uint32_t>(j) << 1};
-          if (has_history) {
-            // The old list holds the pair under the lower of the two old
-            // indices; its spring is that owner's, so negate it if the owner
-            // is now the other particle.
-            const int from_j = permutation(j);
-            const int owner = from_i < from_j ? from_i : from_j;
-            const int other = from_i < from_j ? from_j : from_i;
-            const float sign = from_i < from_j ? 1.0f : -1.0f;
-            for (int o = old.offsets(owner); o < old.offsets(owner + 1); ++o) {
-              const PairSlot& before = old.slots(o);
-              if (before.partner() == other) {
-                for (int d = 0; d < 3; ++d) slot.spring[d] = sign * before.spring[d];
-                slot.set_touching(before.touching());
-                break;
-              }
+          // The pair was held under the lower of the two old indices, with
+          // that owner's spring: negate it if the owner is now the other one.
+          const int from_j = permutation(j);
+          const int owner = from_i < from_j ? from_i : from_j;
+          const int other = from_i < from_j ? from_j : from_i;
+          const float sign = from_i < from_j ? 1.0f : -1.0f;
+          for (int o = carried_offsets(owner); o < carried_offsets(owner + 1); ++o) {
+            const PairSlot& before = carried(o);
+            if (before.partner() == other) {
+              for (int d = 0; d < 3; ++d) slot.spring[d] = sign * before.spring[d];
+              slot.set_touching(true);
+              break;
             }
           }
           list.slots(s++) = slot;

@@ -103,10 +103,19 @@ struct NeighborList {
   CellColouring colouring;
 };
 
+// Tangential history of one particle against one analytic wall, 16 bytes
+// (single-precision spring, as in PairSlot).
+struct WallContact {
+  float spring[3];         // m
+  std::uint32_t touching;  // 1 while the particle overlaps the wall
+};
+
 // History of each particle against each analytic wall; permuted with the particles.
 struct WallHistory {
-  View<Real** [3]> spring;  // [particle][wall], m
-  View<int**> touching;     // [particle][wall]
+  View<WallContact**> contact;  // [particle][wall]
+
+  WallHistory() = default;
+  WallHistory(std::size_t particles, std::size_t walls) : contact("millsim::wall_history", particles, walls) {}
 };
 
 class ContactSearch {
@@ -132,16 +141,18 @@ private:
   Real skin_;
   long long rebuilds_ = 0;
   View<Real* [4]> reference_position_;
-  View<std::uint64_t*> keys_;
   View<int*> permutation_;  // new index → old index
   View<int*> cell_start_;   // cell_count + 1
-  NeighborList current_, previous_;
-  // Scratch for permuting fields without allocating on each rebuild.
-  View<Real* [3]> scratch_vector_;
-  View<Real* [4]> scratch_position_;
-  View<Real*> scratch_scalar_;
-  View<int*> scratch_int_;
-  View<int*> counts_;       // N + 1: neighbours per particle, then the offsets
+  NeighborList current_;
+  // 32 bytes per particle, reused within a rebuild: first the sort keys, then
+  // each field on its way to the new order.
+  View<Real* [4]> scratch_;
+  View<int*> counts_;  // N + 1: neighbours per particle, then the offsets
+  // The history of the pairs in contact at a rebuild (only those carry a
+  // spring), in the old order: carried_offsets_ like NeighborList::offsets,
+  // carried_ partner and spring. The old list itself is then overwritten.
+  View<int*> carried_offsets_;
+  View<PairSlot*> carried_;
 };
 
 }  // namespace millsim

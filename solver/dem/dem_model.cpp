@@ -34,8 +34,7 @@ DemModel::DemModel(const scene::Scene& scene, ParticleState& state)
       max_overlap_ratio_(scene.contact.max_overlap_ratio),
       domain_(*scene.domain)
 {
-  wall_history_.spring = View<Real** [3]>("millsim::wall_spring", state.size(), walls_device_.extent(0));
-  wall_history_.touching = View<int**>("millsim::wall_touching", state.size(), walls_device_.extent(0));
+  wall_history_ = WallHistory(state.size(), walls_device_.extent(0));
   near_walls_ = View<int*>("millsim::near_walls", state.size());
   spectrum_.lowest_energy = scene.spectrum.lowest_energy;
   spectrum_.bins_per_decade = scene.spectrum.bins_per_decade;

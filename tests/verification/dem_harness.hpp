@@ -49,8 +49,7 @@ public:
     auto host_walls = Kokkos::create_mirror_view(walls_);
     for (std::size_t k = 0; k < walls.size(); ++k) host_walls(k) = walls[k];
     Kokkos::deep_copy(walls_, host_walls);
-    history_.spring = View<Real** [3]>("test::wall_spring", particles.radius.size(), walls.size());
-    history_.touching = View<int**>("test::wall_touching", particles.radius.size(), walls.size());
+    history_ = WallHistory(particles.radius.size(), walls.size());
     near_ = View<int*>("test::near_walls", particles.radius.size());
     spectrum_.lowest_energy = 1e-15;
     spectrum_.bins_per_decade = 10;
