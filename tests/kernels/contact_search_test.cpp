@@ -1,7 +1,9 @@
 // Contact search against brute force: the cell grid covers the domain, the
-// neighbour list holds exactly the pairs within contact distance plus skin,
-// and spring histories follow their (particle, partner) pair through a
-// rebuild that reorders the particles.
+// half neighbour list holds exactly the pairs within contact distance plus
+// skin, once each; spring histories follow their pair through a rebuild that
+// reorders the particles (negated when the owner changes); and the colour
+// classes of the force sweep never let two parallel units write to one
+// particle.
 
 #include "kernels/contact_search.hpp"
 #include "solver/coupling/particle_transfer.hpp"
@@ -143,6 +145,59 @@ TEST(ContactSearch, SpringHistoryFollowsItsPairThroughARebuild)
   bool reordered = false;
   for (std::size_t i = 0; i < state.size(); ++i) reordered = reordered || first_id(i) != static_cast<int>(i);
   EXPECT_TRUE(reordered) << "the rebuild sorted the particles by cell";
+}
+
+}  // namespace
+}  // namespace millsim
+
+namespace millsim {
+namespace {
+
+// The colour classes' promise, checked on the list itself for both schemes:
+// within one class no two units write to the same particle, where a unit
+// writes to its own particles and to the partners they list. And every
+// particle is in exactly one unit.
+void expect_disjoint_units(const ParticleState& state, const NeighborList& list, const CellColouring& colouring)
+{
+  auto offsets = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.offsets);
+  auto slots = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.slots);
+  auto cell_start = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.cell_start);
+  std::vector<int> visited(state.size(), 0);
+  for (int k = 0; k < colouring.colours(); ++k) {
+    std::map<int, int> writer;  // particle -> unit of this class that writes it
+    for (int q = 0; q < colouring.size(k); ++q) {
+      int first = 0, last = 0;
+      colouring.unit(k, q, first, last);
+      for (int i = cell_start(first); i < cell_start(last); ++i) {
+        ++visited[i];
+        std::vector<int> written{i};
+        for (int s = offsets(i); s < offsets(i + 1); ++s) written.push_back(slots(s).partner());
+        for (int p : written) {
+          const auto [it, fresh] = writer.emplace(p, q);
+          EXPECT_TRUE(fresh || it->second == q) << "class " << k << ": units " << it->second << " and " << q << " both write particle " << p;
+        }
+      }
+    }
+  }
+  for (std::size_t i = 0; i < visited.size(); ++i) EXPECT_EQ(visited[i], 1) << "particle " << i;
+}
+
+TEST(CellColouring, UnitsOfOneClassNeverWriteToTheSameParticle)
+{
+  // Dense enough that most cells hold several particles with partners in
+  // every neighbouring cell; a small grid, so boundaries matter.
+  const auto p = random_particles(3000, 21);
+  ParticleState state = coupling::upload_particles(p);
+  const Real lower[3] = {0, 0, 0}, upper[3] = {0.02, 0.02, 0.02}, skin = 0.3e-3;
+  ContactSearch search(make_cell_grid(lower, upper, 2 * 1.5e-3 + skin, p.radius.size()), skin, p.radius.size());
+  WallHistory walls;
+  search.rebuild(state, walls);
+  CellColouring colouring = search.list().colouring;
+  ASSERT_GE(colouring.nz, 4);
+  colouring.layers = true;
+  expect_disjoint_units(state, search.list(), colouring);
+  colouring.layers = false;  // the device scheme, checked here on the host
+  expect_disjoint_units(state, search.list(), colouring);
 }
 
 }  // namespace
