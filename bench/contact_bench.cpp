@@ -50,9 +50,8 @@ void ContactSearchRebuild(benchmark::State& state)
 {
   Bed bed = fcc_bed(state.range(0), 0.99);
   ContactSearch search(bed.grid, 0.3 * radius, bed.state.size());
-  WallHistory walls;
   for (auto _ : state) {
-    search.rebuild(bed.state, walls);
+    search.rebuild(bed.state);
     Kokkos::fence();
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));
@@ -63,8 +62,7 @@ void contact_forces(benchmark::State& state, Real spacing)
 {
   Bed bed = fcc_bed(state.range(0), spacing);
   ContactSearch search(bed.grid, 0.3 * radius, bed.state.size());
-  WallHistory walls;
-  search.rebuild(bed.state, walls);
+  search.rebuild(bed.state);
   MaterialPairTable pairs("bench::pairs", 1, 1);
   auto host = Kokkos::create_mirror_view(pairs);
   host(0, 0) = {0.5, 2.0 / 7.0, 0.0, 0.11, 0.01};

@@ -172,11 +172,26 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
   return {total.max_ratio, total.worst, total.touching, 0};
 }
 
-int particles_near_walls(const ParticleState& state, const View<AnalyticWall*>& walls, Real margin, const View<int*>& candidates)
+WallContacts::WallContacts(std::size_t particle_count, std::size_t wall_count)
+    : particles_("millsim::wall_candidates", particle_count),
+      previous_particles_("millsim::wall_candidates_before", particle_count),
+      history_("millsim::wall_history", 0, wall_count),
+      previous_history_("millsim::wall_history_before", 0, wall_count),
+      slot_of_("millsim::wall_slot_of", particle_count)
 {
-  const auto x = state.position;
+}
+
+void WallContacts::update(const ParticleState& state, const View<AnalyticWall*>& walls, Real margin, const View<int*>& permutation)
+{
+  std::swap(particles_, previous_particles_);
+  std::swap(history_, previous_history_);
+  previous_count_ = count_;
   const int wall_count = static_cast<int>(walls.extent(0));
-  int count = 0;
+
+  // The particles near a wall, in index order.
+  const auto x = state.position;
+  const auto particles = particles_;
+  count_ = 0;
   Kokkos::parallel_scan(
       "millsim::particles_near_walls", range(state.size()),
       KOKKOS_LAMBDA(const int i, int& next, const bool final) {
@@ -187,17 +202,36 @@ int particles_near_walls(const ParticleState& state, const View<AnalyticWall*>& 
           near = wall_gap(walls(k), x_i, n) < x(i, 3) + margin;
         }
         if (near) {
-          if (final) candidates(next) = i;
+          if (final) particles(next) = i;
           ++next;
         }
       },
-      count);
-  return count;
+      count_);
+  if (history_.extent(0) < static_cast<std::size_t>(count_)) {
+    history_ = View<WallContact**>();  // release before allocating the larger one
+    history_ = View<WallContact**>("millsim::wall_history", static_cast<std::size_t>(count_ * 1.2) + 16, walls.extent(0));
+  }
+
+  // Carry each listed particle's history from its old slot, if it had one.
+  const auto slot_of = slot_of_;
+  const auto before = previous_particles_;
+  Kokkos::deep_copy(slot_of, -1);
+  Kokkos::parallel_for(
+      "millsim::wall_slots_before", range(previous_count_), KOKKOS_LAMBDA(const int q) { slot_of(before(q)) = q; });
+  const auto history = history_;
+  const auto history_before = previous_history_;
+  Kokkos::parallel_for(
+      "millsim::carry_wall_history", range(count_), KOKKOS_LAMBDA(const int q) {
+        const int old_slot = slot_of(permutation(particles(q)));
+        for (int k = 0; k < wall_count; ++k) history(q, k) = old_slot >= 0 ? history_before(old_slot, k) : WallContact{{0, 0, 0}, 0};
+      });
 }
 
-ContactSummary wall_contact_forces(const ParticleState& state, WallHistory& history, const View<AnalyticWall*>& walls,
-                                   const MaterialPairTable& pairs, Real dt, const View<int*>& candidates, int candidate_count)
+ContactSummary wall_contact_forces(const ParticleState& state, WallContacts& contacts, const View<AnalyticWall*>& walls,
+                                   const MaterialPairTable& pairs, Real dt)
 {
+  const auto candidates = contacts.particles();
+  const int candidate_count = contacts.count();
   const auto x = state.position;
   const auto v = state.velocity;
   const auto w = state.angular_velocity;
@@ -208,7 +242,7 @@ ContactSummary wall_contact_forces(const ParticleState& state, WallHistory& hist
   const auto inertia = state.inertia;
   const auto stiffness = state.stiffness_factor;
   const auto material = state.material;
-  const auto history_of = history.contact;
+  const auto history_of = contacts.history();
   const int wall_count = static_cast<int>(walls.extent(0));
 
   ContactSums sums;
@@ -223,7 +257,7 @@ ContactSummary wall_contact_forces(const ParticleState& state, WallHistory& hist
           Vec3 n;
           const Real gap = wall_gap(wall, x_i, n);
           const Real overlap = radius(i) - gap;
-          WallContact& h = history_of(i, k);
+          WallContact& h = history_of(q, k);
           if (!(overlap > 0)) {
             if (h.touching) {  // write the history only when a contact ends
               h = WallContact{{0, 0, 0}, 0};

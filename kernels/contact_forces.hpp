@@ -73,14 +73,42 @@ KOKKOS_INLINE_FUNCTION Real wall_gap(const AnalyticWall& wall, const Vec3& x, Ve
   return wall.media_inside ? wall.radius - rho : rho - wall.radius;
 }
 
-// Indices of the particles within `margin` of touching some wall, written to
-// `candidates`; returns their number. Called after each neighbour-list
-// rebuild with margin = skin: a particle moves less than half the skin before
-// the next one, so no other particle can reach a (static) wall in between.
-int particles_near_walls(const ParticleState& state, const View<AnalyticWall*>& walls, Real margin, const View<int*>& candidates);
+// Tangential history of one particle against one analytic wall, 16 bytes
+// (single-precision spring, as in PairSlot).
+struct WallContact {
+  float spring[3];         // m
+  std::uint32_t touching;  // 1 while the particle overlaps the wall
+};
 
-// Adds the forces and torques of the analytic walls on the candidate particles.
-ContactSummary wall_contact_forces(const ParticleState& state, WallHistory& history, const View<AnalyticWall*>& walls,
-                                   const MaterialPairTable& pairs, Real dt, const View<int*>& candidates, int candidate_count);
+// The particles that may touch an analytic wall until the next rebuild of the
+// contact search, with their history against each wall. Only these carry a
+// history (a particle far from every wall has none), so the memory goes with
+// the beads near the walls, not with all of them.
+class WallContacts {
+public:
+  WallContacts() = default;
+  WallContacts(std::size_t particle_count, std::size_t wall_count);
+
+  // After a rebuild (which reordered the particles by `permutation`, new →
+  // old index): lists the particles within `margin` of a wall and carries
+  // the history of those listed before. With margin = skin: a particle moves
+  // less than half the skin before the next rebuild, so no other particle can
+  // reach a (static) wall in between.
+  void update(const ParticleState& state, const View<AnalyticWall*>& walls, Real margin, const View<int*>& permutation);
+
+  int count() const { return count_; }
+  const View<int*>& particles() const { return particles_; }      // [candidate] → particle index
+  const View<WallContact**>& history() const { return history_; }  // [candidate][wall]
+
+private:
+  int count_ = 0, previous_count_ = 0;
+  View<int*> particles_, previous_particles_;
+  View<WallContact**> history_, previous_history_;
+  View<int*> slot_of_;  // old particle index → its slot in previous_particles_, or -1
+};
+
+// Adds the forces and torques of the analytic walls on the listed particles.
+ContactSummary wall_contact_forces(const ParticleState& state, WallContacts& contacts, const View<AnalyticWall*>& walls,
+                                   const MaterialPairTable& pairs, Real dt);
 
 }  // namespace millsim

@@ -166,7 +166,7 @@ bool ContactSearch::needs_rebuild(const ParticleState& state) const
   return moved > 0;  // Max's identity is the smallest int
 }
 
-int ContactSearch::rebuild(ParticleState& state, WallHistory& walls)
+int ContactSearch::rebuild(ParticleState& state)
 {
   ++rebuilds_;
   const int n = static_cast<int>(state.size());
@@ -211,8 +211,8 @@ int ContactSearch::rebuild(ParticleState& state, WallHistory& walls)
         cell_start(c) = lo;
       });
 
-  // 3. Reorder every per-particle field and the wall history (the keys in
-  //    the scratch are no longer needed).
+  // 3. Reorder every per-particle field (the keys in the scratch are no
+  //    longer needed).
   permute(state.position, scratch_, permutation);
   permute(state.velocity, scratch_, permutation);
   permute(state.angular_velocity, scratch_, permutation);
@@ -224,7 +224,6 @@ int ContactSearch::rebuild(ParticleState& state, WallHistory& walls)
   permute(state.stiffness_factor, scratch_, permutation);
   permute(state.material, scratch_, permutation);
   permute(state.id, scratch_, permutation);
-  for (std::size_t k = 0; k < walls.contact.extent(1); ++k) permute(Kokkos::subview(walls.contact, Kokkos::ALL, k), scratch_, permutation);
 
   // 4. Set aside the history of the pairs in contact (old order): a pair out
   //    of contact has a zero spring, so only these carry anything over.

@@ -103,21 +103,6 @@ struct NeighborList {
   CellColouring colouring;
 };
 
-// Tangential history of one particle against one analytic wall, 16 bytes
-// (single-precision spring, as in PairSlot).
-struct WallContact {
-  float spring[3];         // m
-  std::uint32_t touching;  // 1 while the particle overlaps the wall
-};
-
-// History of each particle against each analytic wall; permuted with the particles.
-struct WallHistory {
-  View<WallContact**> contact;  // [particle][wall]
-
-  WallHistory() = default;
-  WallHistory(std::size_t particles, std::size_t walls) : contact("millsim::wall_history", particles, walls) {}
-};
-
 class ContactSearch {
 public:
   ContactSearch(const CellGrid& grid, Real skin, std::size_t particle_count);
@@ -125,11 +110,14 @@ public:
   // True when some particle moved more than skin/2 since the last build.
   bool needs_rebuild(const ParticleState& state) const;
 
-  // Sorts the particles by cell (permuting every field of `state` and the wall
-  // history), rebuilds the neighbour list and carries the spring history over.
-  // The list's cell_start and colouring describe the new order.
-  // Returns the number of particles outside the grid (they make the run fail).
-  int rebuild(ParticleState& state, WallHistory& walls);
+  // Sorts the particles by cell (permuting every field of `state`), rebuilds
+  // the neighbour list and carries the spring history over. The list's
+  // cell_start and colouring describe the new order. Returns the number of
+  // particles outside the grid (they make the run fail).
+  int rebuild(ParticleState& state);
+
+  // New index → index before the last rebuild's sort.
+  const View<int*>& permutation() const { return permutation_; }
 
   const NeighborList& list() const { return current_; }
   NeighborList& list() { return current_; }

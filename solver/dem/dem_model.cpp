@@ -34,8 +34,7 @@ DemModel::DemModel(const scene::Scene& scene, ParticleState& state)
       max_overlap_ratio_(scene.contact.max_overlap_ratio),
       domain_(*scene.domain)
 {
-  wall_history_ = WallHistory(state.size(), walls_device_.extent(0));
-  near_walls_ = View<int*>("millsim::near_walls", state.size());
+  if (walls_device_.extent(0) > 0) wall_contacts_ = WallContacts(state.size(), walls_device_.extent(0));
   spectrum_.lowest_energy = scene.spectrum.lowest_energy;
   spectrum_.bins_per_decade = scene.spectrum.bins_per_decade;
   spectrum_.counts = View<long long*>("millsim::collision_counts",
@@ -45,8 +44,8 @@ DemModel::DemModel(const scene::Scene& scene, ParticleState& state)
 void DemModel::update_contact_search(ParticleState& state, long long step, double time)
 {
   if (!search_.needs_rebuild(state)) return;
-  const int outside = search_.rebuild(state, wall_history_);
-  if (walls_device_.extent(0) > 0) near_wall_count_ = particles_near_walls(state, walls_device_, search_.skin(), near_walls_);
+  const int outside = search_.rebuild(state);
+  if (walls_device_.extent(0) > 0) wall_contacts_.update(state, walls_device_, search_.skin(), search_.permutation());
   if (outside > 0)
     throw SimulationError(step, time, std::to_string(outside) + " particle(s)",
                           "left the domain [" + scene::format_value(domain_.lower) + ", " + scene::format_value(domain_.upper) +
@@ -57,7 +56,7 @@ void DemModel::compute_forces(ParticleState& state, Real dt, long long step, dou
 {
   particles_ = particle_contact_forces(state, search_.list(), pairs_, dt, spectrum_);
   if (walls_device_.extent(0) > 0)
-    walls_ = wall_contact_forces(state, wall_history_, walls_device_, pairs_, dt, near_walls_, near_wall_count_);
+    walls_ = wall_contact_forces(state, wall_contacts_, walls_device_, pairs_, dt);
   const ContactSummary& worst = walls_.max_overlap_ratio > particles_.max_overlap_ratio ? walls_ : particles_;
   if (worst.max_overlap_ratio > max_overlap_ratio_)
     throw SimulationError(step, time, "particle " + std::to_string(coupling::particle_id_at(state, worst.worst_particle)),

@@ -35,9 +35,7 @@ private:
   ContactSearch search_;
   MaterialPairTable pairs_;
   View<AnalyticWall*> walls_device_;
-  WallHistory wall_history_;
-  View<int*> near_walls_;  // particles that may touch a wall until the next rebuild
-  int near_wall_count_ = 0;
+  WallContacts wall_contacts_;
   CollisionSpectrum spectrum_;
   Real max_overlap_ratio_;
   scene::Box domain_;

@@ -5,6 +5,7 @@
 // classes of the force sweep never let two parallel units write to one
 // particle.
 
+#include "kernels/contact_forces.hpp"
 #include "kernels/contact_search.hpp"
 #include "solver/coupling/particle_transfer.hpp"
 
@@ -73,9 +74,8 @@ TEST(ContactSearch, ListsExactlyThePairsWithinReachOnce)
   ParticleState state = coupling::upload_particles(p);
   const Real lower[3] = {0, 0, 0}, upper[3] = {0.02, 0.02, 0.02}, skin = 0.3e-3;
   ContactSearch search(make_cell_grid(lower, upper, 2 * 1.5e-3 + skin, p.radius.size()), skin, p.radius.size());
-  WallHistory walls;
   EXPECT_TRUE(search.needs_rebuild(state)) << "the first call always builds";
-  EXPECT_EQ(search.rebuild(state, walls), 0);
+  EXPECT_EQ(search.rebuild(state), 0);
   std::set<std::pair<int, int>> expected;
   for (int i = 0; i < 600; ++i)
     for (int j = i + 1; j < 600; ++j) {
@@ -97,8 +97,7 @@ TEST(ContactSearch, SpringHistoryFollowsItsPairThroughARebuild)
   ParticleState state = coupling::upload_particles(p);
   const Real lower[3] = {0, 0, 0}, upper[3] = {0.02, 0.02, 0.02}, skin = 0.6e-3;
   ContactSearch search(make_cell_grid(lower, upper, 2 * 1.5e-3 + skin, p.radius.size()), skin, p.radius.size());
-  WallHistory walls;
-  search.rebuild(state, walls);
+  search.rebuild(state);
   // Give every listed slot a spring value made from its pair's ids: (owner,
   // partner, 1). A pair whose owner changes in the rebuild must come back
   // negated, (-partner, -owner, -1) seen from the new owner.
@@ -120,7 +119,7 @@ TEST(ContactSearch, SpringHistoryFollowsItsPairThroughARebuild)
   Kokkos::parallel_for(
       "test::shift", range(state.size()), KOKKOS_LAMBDA(const int i) { x(i, 0) += (i == 0 ? 0.6 : 0.2) * skin; });
   ASSERT_TRUE(search.needs_rebuild(state));
-  search.rebuild(state, walls);
+  search.rebuild(state);
   auto offsets = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), search.list().offsets);
   auto listed = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), search.list().slots);
   auto ids = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state.id);
@@ -190,14 +189,81 @@ TEST(CellColouring, UnitsOfOneClassNeverWriteToTheSameParticle)
   ParticleState state = coupling::upload_particles(p);
   const Real lower[3] = {0, 0, 0}, upper[3] = {0.02, 0.02, 0.02}, skin = 0.3e-3;
   ContactSearch search(make_cell_grid(lower, upper, 2 * 1.5e-3 + skin, p.radius.size()), skin, p.radius.size());
-  WallHistory walls;
-  search.rebuild(state, walls);
+  search.rebuild(state);
   CellColouring colouring = search.list().colouring;
   ASSERT_GE(colouring.nz, 4);
   colouring.layers = true;
   expect_disjoint_units(state, search.list(), colouring);
   colouring.layers = false;  // the device scheme, checked here on the host
   expect_disjoint_units(state, search.list(), colouring);
+}
+
+}  // namespace
+}  // namespace millsim
+
+namespace millsim {
+namespace {
+
+TEST(WallContacts, HistoryFollowsItsParticleThroughARebuild)
+{
+  // Random particles in a 2 cm box with a floor at z = 0: those within the
+  // skin of the floor are listed. Label each listed history with its
+  // particle's id, reorder the particles with a rebuild, and check the
+  // labels came along (and that particles newly near the floor start empty).
+  const auto p = random_particles(2000, 33);
+  ParticleState state = coupling::upload_particles(p);
+  const Real lower[3] = {0, 0, 0}, upper[3] = {0.02, 0.02, 0.02}, skin = 0.6e-3;
+  ContactSearch search(make_cell_grid(lower, upper, 2 * 1.5e-3 + skin, p.radius.size()), skin, p.radius.size());
+  View<AnalyticWall*> walls("test::floor", 1);
+  auto host_walls = Kokkos::create_mirror_view(walls);
+  host_walls(0) = AnalyticWall{WallShape::plane, {0, 0, 0}, {0, 0, 1}, 0, 0, 0, 0, 0};
+  Kokkos::deep_copy(walls, host_walls);
+  WallContacts contacts(p.radius.size(), 1);
+  search.rebuild(state);
+  contacts.update(state, walls, skin, search.permutation());
+  ASSERT_GT(contacts.count(), 20);
+  const auto id = state.id;
+  const auto listed = contacts.particles();
+  const auto history = contacts.history();
+  Kokkos::parallel_for(
+      "test::label_wall_history", range(contacts.count()), KOKKOS_LAMBDA(const int q) {
+        history(q, 0) = WallContact{{static_cast<float>(id(listed(q))), 0, 0}, 1};
+      });
+  std::set<int> labelled;
+  {
+    auto ids = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state.id);
+    auto near = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), contacts.particles());
+    for (int q = 0; q < contacts.count(); ++q) labelled.insert(ids(near(q)));
+  }
+  // Move everything down by 0.4 skin (more particles come near the floor)
+  // and sideways, then force a rebuild with one particle moved far.
+  auto x = state.position;
+  Kokkos::parallel_for(
+      "test::shift", range(state.size()), KOKKOS_LAMBDA(const int i) {
+        x(i, 2) -= 0.4 * skin;
+        x(i, 0) += (i == 0 ? 0.6 : 0.3) * skin;
+      });
+  ASSERT_TRUE(search.needs_rebuild(state));
+  search.rebuild(state);
+  contacts.update(state, walls, skin, search.permutation());
+  auto ids = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state.id);
+  auto near = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), contacts.particles());
+  auto carried = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), contacts.history());
+  int kept = 0, fresh = 0;
+  for (int q = 0; q < contacts.count(); ++q) {
+    const int who = ids(near(q));
+    if (labelled.count(who)) {
+      ++kept;
+      EXPECT_EQ(carried(q, 0).spring[0], static_cast<float>(who));
+      EXPECT_EQ(carried(q, 0).touching, 1u);
+    } else {
+      ++fresh;
+      EXPECT_EQ(carried(q, 0).spring[0], 0.0f);
+      EXPECT_EQ(carried(q, 0).touching, 0u);
+    }
+  }
+  EXPECT_EQ(kept, static_cast<int>(labelled.size())) << "every particle near the floor before is nearer now";
+  EXPECT_GT(fresh, 0) << "the test must include particles that came near the floor";
 }
 
 }  // namespace

@@ -49,8 +49,7 @@ public:
     auto host_walls = Kokkos::create_mirror_view(walls_);
     for (std::size_t k = 0; k < walls.size(); ++k) host_walls(k) = walls[k];
     Kokkos::deep_copy(walls_, host_walls);
-    history_ = WallHistory(particles.radius.size(), walls.size());
-    near_ = View<int*>("test::near_walls", particles.radius.size());
+    if (!walls.empty()) wall_contacts_ = WallContacts(particles.radius.size(), walls.size());
     spectrum_.lowest_energy = 1e-15;
     spectrum_.bins_per_decade = 10;
     spectrum_.counts = View<long long*>("test::spectrum", 160);
@@ -104,20 +103,18 @@ private:
   void forces(Real dt)
   {
     if (search_.needs_rebuild(state_)) {
-      search_.rebuild(state_, history_);
-      near_count_ = walls_.extent(0) > 0 ? particles_near_walls(state_, walls_, search_.skin(), near_) : 0;
+      search_.rebuild(state_);
+      if (walls_.extent(0) > 0) wall_contacts_.update(state_, walls_, search_.skin(), search_.permutation());
     }
     pairs_summary_ = particle_contact_forces(state_, search_.list(), pairs_, dt, spectrum_);
-    if (walls_.extent(0) > 0) walls_summary_ = wall_contact_forces(state_, history_, walls_, pairs_, dt, near_, near_count_);
+    if (walls_.extent(0) > 0) walls_summary_ = wall_contact_forces(state_, wall_contacts_, walls_, pairs_, dt);
   }
 
   ParticleState state_;
   ContactSearch search_;
   MaterialPairTable pairs_;
   View<AnalyticWall*> walls_;
-  WallHistory history_;
-  View<int*> near_;
-  int near_count_ = 0;
+  WallContacts wall_contacts_;
   CollisionSpectrum spectrum_;
   ContactSummary pairs_summary_, walls_summary_;
 };
