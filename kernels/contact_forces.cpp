@@ -11,6 +11,15 @@ struct ContactSums {
   int worst;
   long long touching;
   KOKKOS_INLINE_FUNCTION ContactSums() : max_ratio(0), worst(-1), touching(0) {}
+  // One contact with overlap ratio δ/r_min in which `particle` takes part.
+  KOKKOS_INLINE_FUNCTION void record(Real ratio, int particle)
+  {
+    touching += 1;
+    if (ratio > max_ratio) {
+      max_ratio = ratio;
+      worst = particle;
+    }
+  }
   template <class Into, class From>
   KOKKOS_INLINE_FUNCTION static void accumulate(Into& into, const From& from)
   {
@@ -34,6 +43,14 @@ template <class ViewType>
 KOKKOS_INLINE_FUNCTION Vec3 row(const ViewType& v, int i)
 {
   return {v(i, 0), v(i, 1), v(i, 2)};
+}
+
+template <class ViewType>
+KOKKOS_INLINE_FUNCTION void add_to_row(const ViewType& v, int i, const Vec3& a)
+{
+  v(i, 0) += a.x;
+  v(i, 1) += a.y;
+  v(i, 2) += a.z;
 }
 
 KOKKOS_INLINE_FUNCTION ContactParameters law_parameters(const MaterialPair& m, Real normal_stiffness)
@@ -135,12 +152,8 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
               f = f + r.force;
               t = t + r.torque_i;
               // Newton's third law. No other thread writes to j: the colouring.
-              force(j, 0) -= r.force.x;
-              force(j, 1) -= r.force.y;
-              force(j, 2) -= r.force.z;
-              torque(j, 0) += r.torque_j.x;
-              torque(j, 1) += r.torque_j.y;
-              torque(j, 2) += r.torque_j.z;
+              add_to_row(force, j, -r.force);
+              add_to_row(torque, j, r.torque_j);
               // Impact: the first step of overlap.
               if (!slot.touching()) {
                 const Real energy = Real(0.5) * g.effective_mass * r.normal_velocity * r.normal_velocity;
@@ -151,19 +164,10 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
                 }
               }
               slot.set_touching(true);
-              acc.touching += 1;
-              const Real ratio = overlap / (r_i < r_j ? r_i : r_j);
-              if (ratio > acc.max_ratio) {
-                acc.max_ratio = ratio;
-                acc.worst = i;
-              }
+              acc.record(overlap / (r_i < r_j ? r_i : r_j), i);
             }
-            force(i, 0) += f.x;
-            force(i, 1) += f.y;
-            force(i, 2) += f.z;
-            torque(i, 0) += t.x;
-            torque(i, 1) += t.y;
-            torque(i, 2) += t.z;
+            add_to_row(force, i, f);
+            add_to_row(torque, i, t);
           }
         },
         Kokkos::Sum<ContactSums>(sums));
@@ -280,19 +284,10 @@ ContactSummary wall_contact_forces(const ParticleState& state, WallContacts& con
           h = WallContact{{static_cast<float>(xi.x), static_cast<float>(xi.y), static_cast<float>(xi.z)}, 1};
           f = f + r.force;
           t = t + r.torque_i;
-          acc.touching += 1;
-          const Real ratio = overlap / radius(i);
-          if (ratio > acc.max_ratio) {
-            acc.max_ratio = ratio;
-            acc.worst = i;
-          }
+          acc.record(overlap / radius(i), i);
         }
-        force(i, 0) += f.x;
-        force(i, 1) += f.y;
-        force(i, 2) += f.z;
-        torque(i, 0) += t.x;
-        torque(i, 1) += t.y;
-        torque(i, 2) += t.z;
+        add_to_row(force, i, f);
+        add_to_row(torque, i, t);
       },
       Kokkos::Sum<ContactSums>(sums));
   return {sums.max_ratio, sums.worst, 0, sums.touching};
