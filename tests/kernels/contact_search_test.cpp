@@ -68,12 +68,19 @@ std::set<std::pair<int, int>> listed_pairs(const ParticleState& state, const Nei
   return pairs;
 }
 
+// A search over the 2 cm box of random_particles, for particles of radius ≤ 1.5 mm.
+ContactSearch box_search(const coupling::InitialParticles& p, Real skin)
+{
+  const Real lower[3] = {0, 0, 0}, upper[3] = {0.02, 0.02, 0.02};
+  return ContactSearch(make_cell_grid(lower, upper, 2 * 1.5e-3 + skin, p.radius.size()), skin, p.radius.size());
+}
+
 TEST(ContactSearch, ListsExactlyThePairsWithinReachOnce)
 {
   const auto p = random_particles(600, 5);
   ParticleState state = coupling::upload_particles(p);
-  const Real lower[3] = {0, 0, 0}, upper[3] = {0.02, 0.02, 0.02}, skin = 0.3e-3;
-  ContactSearch search(make_cell_grid(lower, upper, 2 * 1.5e-3 + skin, p.radius.size()), skin, p.radius.size());
+  const Real skin = 0.3e-3;
+  ContactSearch search = box_search(p, skin);
   EXPECT_TRUE(search.needs_rebuild(state)) << "the first call always builds";
   EXPECT_EQ(search.rebuild(state), 0);
   std::set<std::pair<int, int>> expected;
@@ -95,8 +102,8 @@ TEST(ContactSearch, SpringHistoryFollowsItsPairThroughARebuild)
 {
   const auto p = random_particles(400, 9);
   ParticleState state = coupling::upload_particles(p);
-  const Real lower[3] = {0, 0, 0}, upper[3] = {0.02, 0.02, 0.02}, skin = 0.6e-3;
-  ContactSearch search(make_cell_grid(lower, upper, 2 * 1.5e-3 + skin, p.radius.size()), skin, p.radius.size());
+  const Real skin = 0.6e-3;
+  ContactSearch search = box_search(p, skin);
   search.rebuild(state);
   // Give every listed slot a spring value made from its pair's ids: (owner,
   // partner, 1). A pair whose owner changes in the rebuild must come back
@@ -187,8 +194,8 @@ TEST(CellColouring, UnitsOfOneClassNeverWriteToTheSameParticle)
   // every neighbouring cell; a small grid, so boundaries matter.
   const auto p = random_particles(3000, 21);
   ParticleState state = coupling::upload_particles(p);
-  const Real lower[3] = {0, 0, 0}, upper[3] = {0.02, 0.02, 0.02}, skin = 0.3e-3;
-  ContactSearch search(make_cell_grid(lower, upper, 2 * 1.5e-3 + skin, p.radius.size()), skin, p.radius.size());
+  const Real skin = 0.3e-3;
+  ContactSearch search = box_search(p, skin);
   search.rebuild(state);
   CellColouring colouring = search.list().colouring;
   ASSERT_GE(colouring.nz, 4);
@@ -212,8 +219,8 @@ TEST(WallContacts, HistoryFollowsItsParticleThroughARebuild)
   // labels came along (and that particles newly near the floor start empty).
   const auto p = random_particles(2000, 33);
   ParticleState state = coupling::upload_particles(p);
-  const Real lower[3] = {0, 0, 0}, upper[3] = {0.02, 0.02, 0.02}, skin = 0.6e-3;
-  ContactSearch search(make_cell_grid(lower, upper, 2 * 1.5e-3 + skin, p.radius.size()), skin, p.radius.size());
+  const Real skin = 0.6e-3;
+  ContactSearch search = box_search(p, skin);
   View<AnalyticWall*> walls("test::floor", 1);
   auto host_walls = Kokkos::create_mirror_view(walls);
   host_walls(0) = AnalyticWall{WallShape::plane, {0, 0, 0}, {0, 0, 1}, 0, 0, 0, 0, 0};
