@@ -14,6 +14,15 @@ set_property(CACHE MILLSIM_EXECUTION_SPACE PROPERTY STRINGS Default Serial OpenM
 option(MILLSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MILLSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MILLSIM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# Code for the instruction set of the building machine (AVX2/AVX-512, FMA):
+# about 15% faster contact kernels here (docs/performance.md). Off for the
+# "Default" space, whose host may not be the machine that runs it.
+if(MILLSIM_EXECUTION_SPACE STREQUAL "Default")
+  set(_millsim_native_default OFF)
+else()
+  set(_millsim_native_default ON)
+endif()
+option(MILLSIM_NATIVE "Compile for the building machine's CPU (-march=native)" ${_millsim_native_default})
 
 # scripts/setup records where it installed Kokkos; an explicit Kokkos_ROOT
 # (or a Kokkos on the default search path, e.g. a user's CUDA build) wins.
@@ -42,6 +51,13 @@ find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 # Warnings apply to project code only (third-party headers come in as SYSTEM).
 add_library(millsim_warnings INTERFACE)
 target_compile_options(millsim_warnings INTERFACE -Wall -Wextra -Wpedantic)
+if(MILLSIM_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native MILLSIM_HAVE_MARCH_NATIVE)
+  if(MILLSIM_HAVE_MARCH_NATIVE)
+    target_compile_options(millsim_warnings INTERFACE -march=native)
+  endif()
+endif()
 if(MILLSIM_SANITIZE)
   target_compile_options(millsim_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(millsim_warnings INTERFACE -fsanitize=address,undefined)

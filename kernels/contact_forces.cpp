@@ -241,7 +241,6 @@ ContactSummary wall_contact_forces(const ParticleState& state, WallContacts& con
   const auto w = state.angular_velocity;
   const auto force = state.force;
   const auto torque = state.torque;
-  const auto radius = state.radius;
   const auto mass = state.mass;
   const auto inertia = state.inertia;
   const auto stiffness = state.stiffness_factor;
@@ -255,12 +254,13 @@ ContactSummary wall_contact_forces(const ParticleState& state, WallContacts& con
       KOKKOS_LAMBDA(const int q, ContactSums& acc) {
         const int i = candidates(q);
         const Vec3 x_i = row(x, i), v_i = row(v, i), w_i = row(w, i);
+        const Real r_i = x(i, 3);
         Vec3 f{0, 0, 0}, t{0, 0, 0};
         for (int k = 0; k < wall_count; ++k) {
           const AnalyticWall& wall = walls(k);
           Vec3 n;
           const Real gap = wall_gap(wall, x_i, n);
-          const Real overlap = radius(i) - gap;
+          const Real overlap = r_i - gap;
           WallContact& h = history_of(q, k);
           if (!(overlap > 0)) {
             if (h.touching) {  // write the history only when a contact ends
@@ -272,11 +272,11 @@ ContactSummary wall_contact_forces(const ParticleState& state, WallContacts& con
           g.normal = n;
           g.overlap = overlap;
           g.effective_mass = mass(i);
-          g.radius_i = radius(i);
+          g.radius_i = r_i;
           g.radius_j = 0;
           g.inertia_i = inertia(i);
           g.inertia_j = 0;
-          const Real s_w = wall.stiffness_per_radius * radius(i) + wall.stiffness_constant;
+          const Real s_w = wall.stiffness_per_radius * r_i + wall.stiffness_constant;
           const Real k_n = stiffness(i) * s_w / (stiffness(i) + s_w);
           Vec3 xi{h.spring[0], h.spring[1], h.spring[2]};
           const ContactResult r =
@@ -284,7 +284,7 @@ ContactSummary wall_contact_forces(const ParticleState& state, WallContacts& con
           h = WallContact{{static_cast<float>(xi.x), static_cast<float>(xi.y), static_cast<float>(xi.z)}, 1};
           f = f + r.force;
           t = t + r.torque_i;
-          acc.record(overlap / radius(i), i);
+          acc.record(overlap / r_i, i);
         }
         add_to_row(force, i, f);
         add_to_row(torque, i, t);

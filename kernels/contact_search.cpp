@@ -137,23 +137,21 @@ NeighborList allocate_list(std::size_t particles, std::size_t slots)
 ContactSearch::ContactSearch(const CellGrid& grid, Real skin, std::size_t particle_count)
     : grid_(grid),
       skin_(skin),
-      reference_position_("millsim::reference_position", particle_count),
       permutation_("millsim::permutation", particle_count),
       cell_start_("millsim::cell_start", static_cast<std::size_t>(grid.cell_count()) + 1),
       current_(allocate_list(particle_count, 0)),
       scratch_(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millsim::search_scratch"), particle_count),
-      counts_("millsim::neighbor_counts", particle_count + 1),
       carried_offsets_("millsim::carried_offsets", particle_count + 1)
 {
   if (particle_count >= (std::size_t(1) << 31)) throw std::length_error("more than 2^31 particles");
-  // Force the first call to rebuild: references far away.
-  Kokkos::deep_copy(reference_position_, Real(1e300));
+  // No reference positions yet: far away, so the first check asks for a build.
+  Kokkos::deep_copy(scratch_, Real(1e300));
 }
 
 bool ContactSearch::needs_rebuild(const ParticleState& state) const
 {
   const auto x = state.position;
-  const auto x0 = reference_position_;
+  const auto x0 = scratch_;  // the positions at the last build
   const Real limit = 0.25 * skin_ * skin_;  // (skin/2)²
   int moved = 0;
   Kokkos::parallel_reduce(
@@ -218,7 +216,6 @@ int ContactSearch::rebuild(ParticleState& state)
   permute(state.angular_velocity, scratch_, permutation);
   permute(state.force, scratch_, permutation);
   permute(state.torque, scratch_, permutation);
-  permute(state.radius, scratch_, permutation);
   permute(state.mass, scratch_, permutation);
   permute(state.inertia, scratch_, permutation);
   permute(state.stiffness_factor, scratch_, permutation);
@@ -253,7 +250,9 @@ int ContactSearch::rebuild(ParticleState& state)
 
   // 5. Neighbour list: count, prefix sum, fill (over the old list's memory).
   const Real skin = skin_;
-  const auto counts = counts_;
+  // The counts go straight into the offsets (the old ones were used up in 4),
+  // and the scan turns them into offsets in place.
+  const auto counts = current_.offsets;
   const LaterNeighbours for_each_candidate{indexer, x, cell_start, skin};
   Kokkos::parallel_for(
       "millsim::neighbor_count", range(n), KOKKOS_LAMBDA(const int i) {
@@ -271,13 +270,12 @@ int ContactSearch::rebuild(ParticleState& state)
       },
       total);
   if (current_.slots.extent(0) < static_cast<std::size_t>(total)) {
-    // Grow with 20% headroom so a slowly densifying bed does not reallocate on
+    // Grow with 10% headroom so a slowly densifying bed does not reallocate on
     // every rebuild; the old slots are released first.
-    const std::size_t slots = static_cast<std::size_t>(total * 1.2) + 16;
+    const std::size_t slots = static_cast<std::size_t>(total * 1.1) + 16;
     current_.slots = View<PairSlot*>();
     current_.slots = View<PairSlot*>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millsim::neighbor_slots"), slots);
   }
-  Kokkos::deep_copy(current_.offsets, counts);
   current_.cell_start = cell_start_;
   current_.colouring.nx = grid_.dims[0];
   current_.colouring.ny = grid_.dims[1];
@@ -308,7 +306,9 @@ int ContactSearch::rebuild(ParticleState& state)
         });
       });
 
-  Kokkos::deep_copy(reference_position_, state.position);
+  // Between rebuilds the scratch holds the reference positions of the
+  // displacement check.
+  Kokkos::deep_copy(scratch_, state.position);
   return outside;
 }
 

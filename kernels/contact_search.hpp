@@ -128,14 +128,13 @@ private:
   CellGrid grid_;
   Real skin_;
   long long rebuilds_ = 0;
-  View<Real* [4]> reference_position_;
   View<int*> permutation_;  // new index → old index
   View<int*> cell_start_;   // cell_count + 1
   NeighborList current_;
-  // 32 bytes per particle, reused within a rebuild: first the sort keys, then
-  // each field on its way to the new order.
+  // 32 bytes per particle: within a rebuild first the sort keys, then each
+  // field on its way to the new order; between rebuilds the positions at the
+  // last build, for the displacement check.
   View<Real* [4]> scratch_;
-  View<int*> counts_;  // N + 1: neighbours per particle, then the offsets
   // The history of the pairs in contact at a rebuild (only those carry a
   // spring), in the old order: carried_offsets_ like NeighborList::offsets,
   // carried_ partner and spring. The old list itself is then overwritten.

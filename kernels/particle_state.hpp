@@ -9,14 +9,13 @@
 namespace millsim {
 
 struct ParticleState {
-  // m: x, y, z, and in column 3 the radius again, so that the contact
-  // kernels gather a partner's position and radius in one 32-byte load.
+  // m: x, y, z, and in column 3 the radius, so that the contact kernels
+  // gather a partner's position and radius in one 32-byte load.
   View<Real* [4]> position;
   View<Real* [3]> velocity;          // m/s
   View<Real* [3]> angular_velocity;  // rad/s
   View<Real* [3]> force;             // N, sum of contact and fluid forces this step
   View<Real* [3]> torque;            // N·m, about the particle centre
-  View<Real*> radius;                // m
   View<Real*> mass;                  // kg
   View<Real*> inertia;               // kg·m², moment of inertia of a solid sphere, 2/5·m·r²
   View<Real*> stiffness_factor;      // N/m, s_i: a pair's normal stiffness is s_i·s_j/(s_i + s_j)
@@ -30,7 +29,6 @@ struct ParticleState {
         angular_velocity("millsim::angular_velocity", count),
         force("millsim::force", count),
         torque("millsim::torque", count),
-        radius("millsim::radius", count),
         mass("millsim::mass", count),
         inertia("millsim::inertia", count),
         stiffness_factor("millsim::stiffness_factor", count),
@@ -39,7 +37,7 @@ struct ParticleState {
   {
   }
 
-  std::size_t size() const { return radius.extent(0); }
+  std::size_t size() const { return position.extent(0); }
 };
 
 }  // namespace millsim

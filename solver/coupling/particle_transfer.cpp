@@ -1,6 +1,8 @@
 #include "particle_transfer.hpp"
 
 #include <cmath>
+#include <memory>
+#include <type_traits>
 
 namespace millsim::coupling {
 
@@ -10,7 +12,6 @@ ParticleState upload_particles(const InitialParticles& initial)
   ParticleState state(n);
   auto position = Kokkos::create_mirror_view(state.position);
   auto velocity = Kokkos::create_mirror_view(state.velocity);
-  auto radius = Kokkos::create_mirror_view(state.radius);
   auto mass = Kokkos::create_mirror_view(state.mass);
   auto inertia = Kokkos::create_mirror_view(state.inertia);
   auto material = Kokkos::create_mirror_view(state.material);
@@ -24,7 +25,6 @@ ParticleState upload_particles(const InitialParticles& initial)
       velocity(i, d) = initial.velocity[i][d];
     }
     position(i, 3) = r;
-    radius(i) = r;
     mass(i) = m;
     inertia(i) = 0.4 * m * r * r;
     material(i) = initial.material[i];
@@ -33,7 +33,6 @@ ParticleState upload_particles(const InitialParticles& initial)
   }
   Kokkos::deep_copy(state.position, position);
   Kokkos::deep_copy(state.velocity, velocity);
-  Kokkos::deep_copy(state.radius, radius);
   Kokkos::deep_copy(state.mass, mass);
   Kokkos::deep_copy(state.inertia, inertia);
   Kokkos::deep_copy(state.material, material);
@@ -54,40 +53,55 @@ std::vector<std::size_t> rows_by_id(const ParticleState& state)
   return row;
 }
 
-template <class ViewType>
-std::vector<double> vector_field(const ViewType& device, const std::vector<std::size_t>& row)
+using Rows = std::shared_ptr<const std::vector<std::size_t>>;
+
+// Columns first .. first + width − 1 of a device view, in id order, on the host.
+template <class T, class ViewType>
+std::vector<T> gather(const ViewType& device, const std::vector<std::size_t>& row, std::size_t first, std::size_t width)
 {
   auto host = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), device);
-  std::vector<double> values(row.size() * 3);
-  for (std::size_t k = 0; k < row.size(); ++k)
-    for (int d = 0; d < 3; ++d) values[3 * k + d] = host(row[k], d);
+  std::vector<T> values(row.size() * width);
+  for (std::size_t k = 0; k < row.size(); ++k) {
+    if constexpr (ViewType::rank == 1)
+      values[k] = static_cast<T>(host(row[k]));
+    else
+      for (std::size_t d = 0; d < width; ++d) values[width * k + d] = static_cast<T>(host(row[k], first + d));
+  }
   return values;
 }
 
-template <class T, class ViewType>
-std::vector<T> scalar_field(const ViewType& device, const std::vector<std::size_t>& row)
+// Columns first .. first + components − 1 of a field, gathered only when it
+// is written (io::Field::fill).
+template <class ViewType>
+io::Field deferred_field(const char* name, const char* unit, const ViewType& device, const Rows& rows, int first = 0,
+                         int components = ViewType::rank == 1 ? 1 : 3)
 {
-  auto host = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), device);
-  std::vector<T> values(row.size());
-  for (std::size_t k = 0; k < row.size(); ++k) values[k] = static_cast<T>(host(row[k]));
-  return values;
+  io::Field field{name, unit, components, {}, {}, {}};
+  field.fill = [device, rows, first](io::Field& out) {
+    const auto width = static_cast<std::size_t>(out.components);
+    if constexpr (std::is_integral_v<typename ViewType::value_type>)
+      out.integers = gather<std::int32_t>(device, *rows, static_cast<std::size_t>(first), width);
+    else
+      out.values = gather<double>(device, *rows, static_cast<std::size_t>(first), width);
+  };
+  return field;
 }
 
 }  // namespace
 
 io::PointSet particle_snapshot(const ParticleState& state)
 {
-  const auto row = rows_by_id(state);
+  const Rows rows = std::make_shared<const std::vector<std::size_t>>(rows_by_id(state));
   io::PointSet points;
   points.name = "particles";
-  points.positions = vector_field(state.position, row);
-  points.point_fields.push_back({"velocity", "m/s", 3, vector_field(state.velocity, row), {}});
-  points.point_fields.push_back({"angular_velocity", "rad/s", 3, vector_field(state.angular_velocity, row), {}});
-  points.point_fields.push_back({"force", "N", 3, vector_field(state.force, row), {}});
-  points.point_fields.push_back({"radius", "m", 1, scalar_field<double>(state.radius, row), {}});
-  points.point_fields.push_back({"mass", "kg", 1, scalar_field<double>(state.mass, row), {}});
-  points.point_fields.push_back({"id", "-", 1, {}, scalar_field<std::int32_t>(state.id, row)});
-  points.point_fields.push_back({"material", "-", 1, {}, scalar_field<std::int32_t>(state.material, row)});
+  points.positions = gather<double>(state.position, *rows, 0, 3);
+  points.point_fields.push_back(deferred_field("velocity", "m/s", state.velocity, rows));
+  points.point_fields.push_back(deferred_field("angular_velocity", "rad/s", state.angular_velocity, rows));
+  points.point_fields.push_back(deferred_field("force", "N", state.force, rows));
+  points.point_fields.push_back(deferred_field("radius", "m", state.position, rows, 3, 1));
+  points.point_fields.push_back(deferred_field("mass", "kg", state.mass, rows));
+  points.point_fields.push_back(deferred_field("id", "-", state.id, rows));
+  points.point_fields.push_back(deferred_field("material", "-", state.material, rows));
   return points;
 }
 

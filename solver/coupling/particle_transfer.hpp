@@ -24,8 +24,10 @@ struct InitialParticles {
 // solid-sphere inertia I = 2/5·m·r²; ids 0..n−1 in input order.
 ParticleState upload_particles(const InitialParticles& initial);
 
-// Copies the particle fields that the results carry to the host, in id
-// order (the device order changes when the contact search reorders).
+// The particle fields that the results carry, in id order (the device order
+// changes when the contact search reorders). Positions are copied now; the
+// other fields are gathered one at a time while the frame is written, so the
+// state must not change before then.
 io::PointSet particle_snapshot(const ParticleState& state);
 
 // The stable id of the particle at a device index (for error messages).

@@ -4,6 +4,7 @@
 // named fields.
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,10 @@ struct Field {
   int components = 1;  // 1 (scalar) or 3 (vector)
   std::vector<double> values;          // real fields, entity-major
   std::vector<std::int32_t> integers;  // integer fields (ids, material indices)
+  // Set for a large field whose values are produced only while it is written
+  // (fills `values` or `integers` of the copy it is given), so that writing a
+  // frame holds one field of a point set at a time, not all of them.
+  std::function<void(Field&)> fill;
 
   bool is_integer() const { return values.empty() && !integers.empty(); }
   std::size_t entity_count() const { return (is_integer() ? integers.size() : values.size()) / components; }

@@ -34,23 +34,26 @@ std::string data_item(const std::string& file, const std::string& path, std::siz
   return x.str();
 }
 
-void write_fields(hid_t group, const std::vector<Field>& fields)
-{
-  for (const auto& f : fields) {
-    if (f.is_integer())
-      write_dataset(group, f.name, f.integers, static_cast<std::size_t>(f.components), f.unit);
-    else
-      write_dataset(group, f.name, f.values, static_cast<std::size_t>(f.components), f.unit);
-  }
-}
-
-std::string xdmf_attributes(const std::string& file, const std::string& group, const std::vector<Field>& fields, const char* center)
+// Writes each field into `group` (a deferred field is filled just for its own
+// write and released after it) and returns their XDMF <Attribute> elements.
+std::string write_fields(hid_t group, const std::vector<Field>& fields, const std::string& file, const std::string& path,
+                         const char* center)
 {
   std::string text;
-  for (const auto& f : fields) {
-    text += "        <Attribute Name=\"" + f.name + "\" AttributeType=\"" + (f.components == 3 ? "Vector" : "Scalar") +
+  for (const auto& field : fields) {
+    Field filled;
+    if (field.fill) {
+      filled.components = field.components;
+      field.fill(filled);
+    }
+    const Field& f = field.fill ? filled : field;
+    if (f.is_integer())
+      write_dataset(group, field.name, f.integers, static_cast<std::size_t>(f.components), field.unit);
+    else
+      write_dataset(group, field.name, f.values, static_cast<std::size_t>(f.components), field.unit);
+    text += "        <Attribute Name=\"" + field.name + "\" AttributeType=\"" + (f.components == 3 ? "Vector" : "Scalar") +
             "\" Center=\"" + center + "\">\n          " +
-            data_item(file, group + "/" + f.name, f.entity_count(), f.components, f.is_integer()) + "\n        </Attribute>\n";
+            data_item(file, path + "/" + field.name, f.entity_count(), f.components, f.is_integer()) + "\n        </Attribute>\n";
   }
   return text;
 }
@@ -77,18 +80,20 @@ void ResultsWriter::write(const ResultsFrame& frame)
       write_dataset(group.id(), "position", points.positions, 3, "m");
       // Polyvertex topology with explicit connectivity, which every XDMF
       // reader accepts.
-      std::vector<std::int32_t> connectivity(points.size());
-      for (std::size_t i = 0; i < connectivity.size(); ++i) connectivity[i] = static_cast<std::int32_t>(i);
-      write_dataset(group.id(), "connectivity", connectivity, 1, "");
-      write_fields(group.id(), points.point_fields);
-      if (points.size() == 0) continue;  // an empty grid confuses ParaView
+      {
+        std::vector<std::int32_t> connectivity(points.size());
+        for (std::size_t i = 0; i < connectivity.size(); ++i) connectivity[i] = static_cast<std::int32_t>(i);
+        write_dataset(group.id(), "connectivity", connectivity, 1, "");
+      }
       const std::string g = "/" + points.name;
+      const std::string attributes = write_fields(group.id(), points.point_fields, file, g, "Node");
+      if (points.size() == 0) continue;  // an empty grid confuses ParaView
       grids << "      <Grid Name=\"" << points.name << "\" GridType=\"Uniform\">\n"
             << "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << points.size() << "\" NodesPerElement=\"1\">\n          "
             << data_item(file, g + "/connectivity", points.size(), 1, true) << "\n        </Topology>\n"
             << "        <Geometry GeometryType=\"XYZ\">\n          " << data_item(file, g + "/position", points.size(), 3, false)
             << "\n        </Geometry>\n"
-            << xdmf_attributes(file, g, points.point_fields, "Node") << "      </Grid>\n";
+            << attributes << "      </Grid>\n";
     }
     if (!frame.meshes.empty()) {
       Hdf5Handle meshes = create_group(h5.id(), "meshes");
@@ -96,14 +101,14 @@ void ResultsWriter::write(const ResultsFrame& frame)
         Hdf5Handle group = create_group(meshes.id(), mesh.name);
         write_dataset(group.id(), "vertices", mesh.vertices, 3, "m");
         write_dataset(group.id(), "triangles", mesh.triangles, 3, "");
-        write_fields(group.id(), mesh.cell_fields);
         const std::string g = "/meshes/" + mesh.name;
+        const std::string attributes = write_fields(group.id(), mesh.cell_fields, file, g, "Cell");
         grids << "      <Grid Name=\"" << mesh.name << "\" GridType=\"Uniform\">\n"
               << "        <Topology TopologyType=\"Triangle\" NumberOfElements=\"" << mesh.triangles.size() / 3 << "\">\n          "
               << data_item(file, g + "/triangles", mesh.triangles.size() / 3, 3, true) << "\n        </Topology>\n"
               << "        <Geometry GeometryType=\"XYZ\">\n          " << data_item(file, g + "/vertices", mesh.vertices.size() / 3, 3, false)
               << "\n        </Geometry>\n"
-              << xdmf_attributes(file, g, mesh.cell_fields, "Cell") << "      </Grid>\n";
+              << attributes << "      </Grid>\n";
       }
     }
   });
@@ -139,7 +144,7 @@ void ResultsWriter::write_index() const
     write_dataset(h5.id(), "step", steps, 1, "");
     for (const auto& [name, fields] : index_groups_) {
       Hdf5Handle extra = create_group(h5.id(), name);
-      write_fields(extra.id(), fields);
+      write_fields(extra.id(), fields, "", "", "");  // not in the XDMF
     }
     Hdf5Handle group = create_group(h5.id(), "frames");
     for (std::size_t i = 0; i < frames_.size(); ++i) {

@@ -34,10 +34,10 @@ void write_spectrum_csv(const std::filesystem::path& file, const SpectrumTable& 
 
 std::vector<Field> spectrum_fields(const SpectrumTable& t)
 {
-  return {{"energy_lower", "J", 1, t.energy_lower, {}},
-          {"energy_upper", "J", 1, t.energy_upper, {}},
-          {"collisions", "-", 1, t.collisions, {}},
-          {"collisions_per_second", "1/s", 1, t.collisions_per_second, {}}};
+  return {{"energy_lower", "J", 1, t.energy_lower, {}, {}},
+          {"energy_upper", "J", 1, t.energy_upper, {}, {}},
+          {"collisions", "-", 1, t.collisions, {}, {}},
+          {"collisions_per_second", "1/s", 1, t.collisions_per_second, {}, {}}};
 }
 
 }  // namespace millsim::io

@@ -29,15 +29,19 @@ ResultsFrame test_frame(int index)
   points.name = "particles";
   const int n = 4 + index;  // the count may change between frames
   for (int i = 0; i < n; ++i) points.positions.insert(points.positions.end(), {1.0 * i, 2.0 * index, -1.0});
-  points.point_fields.push_back({"radius", "m", 1, std::vector<double>(n, 1e-3), {}});
-  points.point_fields.push_back({"velocity", "m/s", 3, std::vector<double>(3 * n, 0.25), {}});
-  points.point_fields.push_back({"id", "-", 1, {}, std::vector<std::int32_t>(n, 7)});
+  points.point_fields.push_back({"radius", "m", 1, std::vector<double>(n, 1e-3), {}, {}});
+  // Velocity is deferred (filled only while written), as the particle fields
+  // of a run are.
+  Field velocity{"velocity", "m/s", 3, {}, {}, {}};
+  velocity.fill = [n](Field& out) { out.values.assign(3 * static_cast<std::size_t>(n), 0.25); };
+  points.point_fields.push_back(velocity);
+  points.point_fields.push_back({"id", "-", 1, {}, std::vector<std::int32_t>(n, 7), {}});
   frame.point_sets.push_back(points);
   MeshSnapshot mesh;
   mesh.name = "casing";
   mesh.vertices = {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0};
   mesh.triangles = {0, 1, 2, 1, 3, 2};
-  mesh.cell_fields.push_back({"wear_depth", "m", 1, {1e-9 * index, 2e-9 * index}, {}});
+  mesh.cell_fields.push_back({"wear_depth", "m", 1, {1e-9 * index, 2e-9 * index}, {}, {}});
   frame.meshes.push_back(mesh);
   return frame;
 }
@@ -101,6 +105,7 @@ TEST_F(ResultsWriterTest, ResultsFileHasOneGroupPerOutputTime)
     const auto positions = read_real_dataset(frame.id(), "particles/position");
     EXPECT_EQ(positions[3 * (n - 1)], n - 1.0);
     EXPECT_EQ(positions[1], 2.0 * i);
+    EXPECT_EQ(read_real_dataset(frame.id(), "particles/velocity"), std::vector<double>(3 * n, 0.25));
     EXPECT_EQ(read_real_dataset(frame.id(), "meshes/casing/wear_depth"), (std::vector<double>{1e-9 * i, 2e-9 * i}));
     Hdf5Handle position(H5Dopen2(frame.id(), "particles/position", H5P_DEFAULT), H5Dclose, "open position");
     EXPECT_EQ(read_string_attribute(position.id(), "unit"), "m");
