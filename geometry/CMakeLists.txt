@@ -1,7 +1,10 @@
 # Host shapes. CGAL stays inside this folder's .cpp files.
 add_library(millsim_geometry STATIC
   box_mesh.cpp
+  hig5_mill.cpp
   library_versions.cpp
+  revolved_shapes.cpp
+  stl_file.cpp
   triangle_mesh.cpp
 )
 target_include_directories(millsim_geometry PUBLIC ${PROJECT_SOURCE_DIR})

@@ -2,6 +2,7 @@
 add_library(millsim_kernels STATIC
   contact_forces.cpp
   contact_search.cpp
+  mesh_contact.cpp
   motion_integration.cpp
   state_diagnostics.cpp
 )

@@ -1,75 +1,11 @@
 #include "contact_forces.hpp"
+#include "contact_sums.hpp"
 
 #include <cmath>
 
 namespace millsim {
 
-namespace {
-
-struct ContactSums {
-  Real max_ratio;
-  int worst;
-  long long touching;
-  KOKKOS_INLINE_FUNCTION ContactSums() : max_ratio(0), worst(-1), touching(0) {}
-  // One contact with overlap ratio δ/r_min in which `particle` takes part.
-  KOKKOS_INLINE_FUNCTION void record(Real ratio, int particle)
-  {
-    touching += 1;
-    if (ratio > max_ratio) {
-      max_ratio = ratio;
-      worst = particle;
-    }
-  }
-  template <class Into, class From>
-  KOKKOS_INLINE_FUNCTION static void accumulate(Into& into, const From& from)
-  {
-    if (from.max_ratio > into.max_ratio || (from.max_ratio == into.max_ratio && from.worst > into.worst)) {
-      into.max_ratio = from.max_ratio;
-      into.worst = from.worst;
-    }
-    into.touching += from.touching;
-  }
-  KOKKOS_INLINE_FUNCTION ContactSums& operator+=(const ContactSums& o)
-  {
-    accumulate(*this, o);
-    return *this;
-  }
-#if MILLSIM_KOKKOS_VOLATILE_JOIN
-  KOKKOS_INLINE_FUNCTION void operator+=(const volatile ContactSums& o) volatile { accumulate(*this, o); }
-#endif
-};
-
-template <class ViewType>
-KOKKOS_INLINE_FUNCTION Vec3 row(const ViewType& v, int i)
-{
-  return {v(i, 0), v(i, 1), v(i, 2)};
-}
-
-template <class ViewType>
-KOKKOS_INLINE_FUNCTION void add_to_row(const ViewType& v, int i, const Vec3& a)
-{
-  v(i, 0) += a.x;
-  v(i, 1) += a.y;
-  v(i, 2) += a.z;
-}
-
-KOKKOS_INLINE_FUNCTION ContactParameters law_parameters(const MaterialPair& m, Real normal_stiffness)
-{
-  return {normal_stiffness, m.normal_damping_ratio, m.tangential_stiffness_ratio * normal_stiffness, m.tangential_damping_ratio,
-          m.sliding_friction, m.rolling_friction};
-}
-
-}  // namespace
-}  // namespace millsim
-
-namespace Kokkos {
-template <>
-struct reduction_identity<millsim::ContactSums> {
-  KOKKOS_FORCEINLINE_FUNCTION static millsim::ContactSums sum() { return millsim::ContactSums(); }
-};
-}  // namespace Kokkos
-
-namespace millsim {
+using namespace contact_detail;
 
 ContactSummary particle_contact_forces(const ParticleState& state, NeighborList& list, const MaterialPairTable& pairs, Real dt,
                                        const CollisionSpectrum& spectrum)

@@ -4,6 +4,7 @@ add_library(millsim_solver STATIC
   app/cli.cpp
   build_info.cpp
   coupling/dem_tables.cpp
+  coupling/mesh_upload.cpp
   coupling/particle_transfer.cpp
   dem/dem_model.cpp
   dem/insertion.cpp

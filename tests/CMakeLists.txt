@@ -33,4 +33,5 @@ millsim_test(dem_verification_tests verification
   verification/chung_ooi_test.cpp
   verification/conservation_test.cpp
   verification/contact_law_test.cpp
-  verification/friction_test.cpp)
+  verification/friction_test.cpp
+  verification/mesh_wall_test.cpp)

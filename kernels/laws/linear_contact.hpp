@@ -43,6 +43,7 @@ struct ContactResult {
   Vec3 torque_j;           // on the partner, N·m (meaningless for a wall)
   Real normal_force;       // signed magnitude k·δ + c·δ̇, N (negative: attractive)
   Real normal_velocity;    // v_c·n, m/s (negative while approaching)
+  Vec3 tangential_velocity;  // sliding velocity of i's surface over the partner's, m/s (Archard wear)
   bool sliding;            // the Coulomb limit was reached
 };
 
@@ -111,6 +112,7 @@ KOKKOS_FORCEINLINE_FUNCTION ContactResult linear_contact(const ContactParameters
   r.torque_j = -rolling - g.radius_j * n_cross_f_t;
   r.normal_force = f_n;
   r.normal_velocity = v_n;
+  r.tangential_velocity = v_t;
   r.sliding = sliding;
   return r;
 }

@@ -3,8 +3,10 @@
 // search, contact forces, velocity Verlet), for tests against closed forms.
 
 #include "kernels/contact_forces.hpp"
+#include "kernels/mesh_contact.hpp"
 #include "kernels/motion_integration.hpp"
 #include "solver/coupling/dem_tables.hpp"
+#include "solver/coupling/mesh_upload.hpp"
 #include "solver/coupling/particle_transfer.hpp"
 
 #include <cmath>
@@ -56,9 +58,29 @@ public:
     forces(0);
   }
 
+  // Triangle-mesh parts (material 0, the contact stiffness `stiffness` as for
+  // an analytic wall), each turning at angular_velocity[p] rad/s about
+  // `axis` through `axis_point` from angle 0 at time 0.
+  void use_meshes(std::vector<geometry::TriangleMesh> meshes, double stiffness, std::vector<double> angular_velocity = {},
+                  Vec3 axis_point = {0, 0, 0}, Vec3 axis = {0, 0, 1}, double wear_coefficient = 0)
+  {
+    meshes_ = std::move(meshes);
+    angular_velocity_ = angular_velocity;
+    angular_velocity_.resize(meshes_.size(), 0.0);
+    std::vector<coupling::MeshPartInput> parts;
+    Real reach = 0;
+    for (const auto& mesh : meshes_) parts.push_back({&mesh, 0, 0, 2 * stiffness, axis_point, axis});
+    auto radius = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state_.position);
+    for (std::size_t i = 0; i < radius.extent(0); ++i) reach = std::max(reach, radius(i, 3));
+    mesh_walls_ = coupling::upload_mesh_walls(parts, reach, wear_coefficient);
+    mesh_contacts_ = MeshContacts(state_.size());
+    forces(0);
+  }
+
   void step(Real dt, const Vector3& gravity = {0, 0, 0})
   {
     kick_and_drift(state_, gravity, dt);
+    time_ += dt;
     forces(dt);
     half_kick(state_, gravity, dt);
   }
@@ -79,6 +101,8 @@ public:
   std::vector<Vec3> forces_by_id() const { return by_id(state_.force); }
   const ContactSummary& last_pairs() const { return pairs_summary_; }
   const ContactSummary& last_walls() const { return walls_summary_; }
+  const MeshContactSummary& last_meshes() const { return mesh_summary_; }
+  std::vector<double> wear_depth() const { return coupling::download_wear(mesh_walls_); }
   ParticleState& state() { return state_; }
   // Collision spectrum: bins of 0.1 decade from 1e-15 J.
   std::vector<long long> collision_counts() const { return coupling::download_counts(spectrum_.counts); }
@@ -105,9 +129,16 @@ private:
     if (search_.needs_rebuild(state_)) {
       search_.rebuild(state_);
       if (walls_.extent(0) > 0) wall_contacts_.update(state_, walls_, search_.skin(), search_.permutation());
+      if (!meshes_.empty()) mesh_contacts_.reorder(search_.permutation());
     }
     pairs_summary_ = particle_contact_forces(state_, search_.list(), pairs_, dt, spectrum_);
     if (walls_.extent(0) > 0) walls_summary_ = wall_contact_forces(state_, wall_contacts_, walls_, pairs_, dt);
+    if (!meshes_.empty()) {
+      std::vector<double> angle;
+      for (double w : angular_velocity_) angle.push_back(w * time_);
+      coupling::set_part_motion(mesh_walls_, host_parts_, angle, angular_velocity_);
+      mesh_summary_ = mesh_contact_forces(state_, mesh_walls_, mesh_contacts_, pairs_, dt);
+    }
   }
 
   ParticleState state_;
@@ -117,6 +148,13 @@ private:
   WallContacts wall_contacts_;
   CollisionSpectrum spectrum_;
   ContactSummary pairs_summary_, walls_summary_;
+  std::vector<geometry::TriangleMesh> meshes_;
+  std::vector<double> angular_velocity_;
+  MeshWalls mesh_walls_;
+  coupling::HostParts host_parts_;
+  MeshContacts mesh_contacts_;
+  MeshContactSummary mesh_summary_{};
+  double time_ = 0;
 };
 
 inline coupling::InitialParticles spheres(const std::vector<Vec3>& x, const std::vector<Vec3>& v, double radius, double density)

@@ -1,0 +1,70 @@
+#include "hig5_mill.hpp"
+
+#include "revolved_shapes.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace millsim::geometry {
+
+namespace {
+
+int divisions(double length, double element_size) { return std::max(1, static_cast<int>(std::ceil(length / element_size - 1e-9))); }
+
+}  // namespace
+
+std::size_t Hig5Mill::triangle_count() const
+{
+  std::size_t n = casing.triangles.size() + shaft.triangles.size();
+  for (const auto& d : discs) n += d.triangles.size();
+  return n;
+}
+
+Hig5Mill make_hig5_mill(const Hig5Dimensions& d)
+{
+  const double R = 0.5 * d.chamber_diameter, r_shaft = 0.5 * d.shaft_diameter, r_disc = 0.5 * d.disc_diameter;
+  const double top_disc_top = d.bottom_clearance + (d.disc_count - 1) * d.disc_spacing + d.disc_thickness;
+  if (!(r_disc < R)) throw std::invalid_argument("disc_diameter must be below chamber_diameter");
+  if (!(r_shaft < r_disc)) throw std::invalid_argument("shaft_diameter must be below disc_diameter");
+  if (d.disc_count < 1) throw std::invalid_argument("disc_count must be at least 1");
+  if (!(d.disc_thickness < d.disc_spacing) && d.disc_count > 1) throw std::invalid_argument("disc_thickness must be below disc_spacing");
+  if (!(top_disc_top < d.chamber_height))
+    throw std::invalid_argument("the top disc (at " + std::to_string(top_disc_top) + " m) must end below chamber_height");
+  if (!(d.bottom_clearance > 0)) throw std::invalid_argument("bottom_clearance must be positive");
+  if (!(d.element_size > 0)) throw std::invalid_argument("element_size must be positive");
+
+  const Revolution around{d.base_centre, std::max(12, divisions(2 * M_PI * R, d.element_size))};
+  Hig5Mill mill;
+  mill.casing.name = "casing";
+  add_tube(mill.casing, around, R, 0, d.chamber_height, divisions(d.chamber_height, d.element_size), true);
+  add_ring(mill.casing, around, 0, 0, R, divisions(R, d.element_size), true);
+  add_ring(mill.casing, around, d.chamber_height, 0, R, divisions(R, d.element_size), false);
+
+  // The shaft runs from the bottom disc's bottom face (which closes it) to the lid.
+  mill.shaft.name = "shaft";
+  add_tube(mill.shaft, around, r_shaft, d.bottom_clearance, d.chamber_height, divisions(d.chamber_height - d.bottom_clearance, d.element_size),
+           false);
+
+  const int rings = divisions(r_disc - r_shaft, d.element_size);
+  for (int k = 0; k < d.disc_count; ++k) {
+    TriangleMesh disc;
+    disc.name = "disc_" + std::to_string(k + 1);
+    const double z0 = d.bottom_clearance + k * d.disc_spacing, z1 = z0 + d.disc_thickness;
+    if (k == 0)
+      add_ring(disc, around, z0, 0, r_disc, divisions(r_disc, d.element_size), false);
+    else
+      add_ring(disc, around, z0, r_shaft, r_disc, rings, false);
+    add_ring(disc, around, z1, r_shaft, r_disc, rings, true);
+    add_tube(disc, around, r_disc, z0, z1, divisions(d.disc_thickness, d.element_size), false);
+    mill.discs.push_back(std::move(disc));
+  }
+
+  mill.enclosed_volume = M_PI * R * R * d.chamber_height;
+  const double shaft_volume = M_PI * r_shaft * r_shaft * (d.chamber_height - d.bottom_clearance);
+  const double disc_volume = d.disc_count * M_PI * (r_disc * r_disc - r_shaft * r_shaft) * d.disc_thickness;
+  mill.chamber_volume = mill.enclosed_volume - shaft_volume - disc_volume;
+  return mill;
+}
+
+}  // namespace millsim::geometry

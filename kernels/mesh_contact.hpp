@@ -1,0 +1,117 @@
+#pragma once
+// Contacts of the spheres with rigid triangle meshes (casing, shaft, discs,
+// STL parts), each part fixed or rotating about an axis at a prescribed
+// speed, with the contact torque on each part and Archard wear per triangle.
+//
+// Frames: a part's triangles are stored in its body frame (the lab frame at
+// angle 0), binned there once; a particle is rotated into the body frame of
+// each part, so a rotating part is never re-binned.
+//
+// Features: a sphere near a shared edge or vertex finds the same contact on
+// several triangles. The closest point of each triangle names a feature
+// (face, edge or vertex; edges and vertices carry ids shared between the
+// triangles that meet there) and a contact counts once:
+//  - a face contact always counts;
+//  - an edge contact counts unless a face contact of a triangle with that
+//    edge exists (the sphere is over that face: the edge point is farther
+//    and the same contact), or the edge was already counted;
+//  - a vertex contact counts unless a face or counted edge contact of a
+//    triangle with that vertex exists, or the vertex was already counted;
+//  - two contacts of one part at the same point (a tie in rounding, e.g. a
+//    sphere exactly over a shared edge that both triangles see as face) are one.
+// So a sphere sliding over a flat, finely meshed wall feels one contact, and
+// one resting on a convex edge or corner feels one, not two or six.
+
+#include "contact_forces.hpp"
+#include "laws/triangle_distance.hpp"
+
+namespace millsim {
+
+// Parts per scene (casing, shaft, nine discs, STL parts): the torque
+// reduction carries one sum per part.
+constexpr int max_mesh_parts = 32;
+
+// Rotation of a part about a fixed axis; the angle (as its cosine and sine)
+// and the speed are set by the host each step from the prescribed motion.
+struct PartMotion {
+  Vec3 axis_point;         // m, a point of the axis
+  Vec3 axis;               // unit
+  Real cos_angle = 1;      // of the rotation body frame → lab frame
+  Real sin_angle = 0;
+  Real angular_velocity;   // rad/s, about axis (right-handed)
+};
+
+struct MeshPart {
+  PartMotion motion;
+  int material;
+  // Wall side of the series spring, as for AnalyticWall.
+  Real stiffness_per_radius;  // N/m²
+  Real stiffness_constant;    // N/m
+  // Uniform bins over the part's body-frame bounding box grown by the
+  // largest contact reach: bin b lists every triangle within that reach of it.
+  Real bin_lower[3];  // m
+  Real bin_size;      // m
+  int bins[3];
+  int first_bin;      // offset of this part's bins in MeshWalls::bin_start
+};
+
+struct MeshWalls {
+  View<MeshPart*> parts;
+  View<Real* [9]> corners;  // m, body frame: a, b, c
+  // part, then the ids of edges ab, bc, ca, then of vertices a, b, c (ids
+  // unique over all parts: an edge or vertex shared by two triangles has one id)
+  View<int* [7]> topology;
+  View<Real*> area;           // m²
+  View<int*> bin_start;       // all parts' bins + 1
+  View<int*> bin_triangles;   // triangle indices, bin by bin
+  View<Real*> wear_depth;     // m, Archard, accumulated per triangle
+  int edge_count = 0;
+  int vertex_count = 0;
+  Real wear_coefficient = 0;  // k/H, 1/Pa: wear depth rate (k/H)·p·|v_slide|
+
+  int triangle_count() const { return static_cast<int>(area.extent(0)); }
+  int part_count() const { return static_cast<int>(parts.extent(0)); }
+};
+
+// Tangential history of one particle against one mesh feature.
+struct MeshContact {
+  float spring[3];  // m
+  int feature;      // face: triangle; edge: T + edge id; vertex: T + E + vertex id; -1: free
+};
+
+// Contacts a particle keeps a history for at once (floor, casing and disc at
+// a corner: 3); a further simultaneous contact starts its spring afresh each
+// step.
+constexpr int mesh_contacts_per_particle = 4;
+
+class MeshContacts {
+public:
+  MeshContacts() = default;
+  explicit MeshContacts(std::size_t particle_count);
+  // After the contact search reordered the particles (new → old index).
+  void reorder(const View<int*>& permutation);
+  const View<MeshContact* [mesh_contacts_per_particle]>& history() const { return history_; }
+
+private:
+  View<MeshContact* [mesh_contacts_per_particle]> history_;
+};
+
+struct MeshContactSummary {
+  ContactSummary contacts;
+  Real torque[max_mesh_parts];  // N·m about each part's axis, exerted by the particles on the part
+};
+
+// Adds the forces and torques of every mesh contact to the particles, the
+// torques on the parts to the summary, and the wear of this step to
+// walls.wear_depth.
+MeshContactSummary mesh_contact_forces(const ParticleState& state, MeshWalls& walls, MeshContacts& contacts,
+                                       const MaterialPairTable& pairs, Real dt);
+
+// Rotation of v about the unit `axis` by the angle whose cosine and sine are
+// given (Rodrigues' formula).
+KOKKOS_INLINE_FUNCTION Vec3 rotate(const Vec3& v, const Vec3& axis, Real cos_angle, Real sin_angle)
+{
+  return cos_angle * v + sin_angle * cross(axis, v) + ((1 - cos_angle) * dot(axis, v)) * axis;
+}
+
+}  // namespace millsim

@@ -1,0 +1,203 @@
+// Sphere–triangle-mesh contacts against the closed forms of the linear law
+// (VALIDATION.md §1: t_c = π/(ω0·√(1 − ζ²)), e = exp(−πζ/√(1 − ζ²))) and
+// against the analytic plane wall: impacts on a triangle's face, on edges and
+// vertices shared by several triangles of a flat floor (one contact, not
+// two or six), on a convex edge and a convex corner of a cube; an oblique
+// sliding impact; and a bead held on a rotating disc, whose friction torque
+// and Archard wear have closed forms (VALIDATION.md §8).
+
+#include "geometry/box_mesh.hpp"
+#include "geometry/revolved_shapes.hpp"
+#include "impact.hpp"
+
+#include <Eigen/Geometry>
+
+#include <gtest/gtest.h>
+
+namespace millsim::testing {
+namespace {
+
+constexpr double radius = 1e-3, density = 3900, stiffness = 1e5;
+
+// Floor z = 0 over [-L, L]² as n × n squares, each cut along its diagonal:
+// 6 triangles meet at an inner vertex.
+geometry::TriangleMesh floor_mesh(double half_width, int n)
+{
+  geometry::TriangleMesh mesh;
+  mesh.name = "floor";
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) mesh.vertices.emplace_back(-half_width + 2 * half_width * i / n, -half_width + 2 * half_width * j / n, 0);
+  const auto at = [&](int i, int j) { return j * (n + 1) + i; };
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      mesh.triangles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+      mesh.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+    }
+  return mesh;
+}
+
+struct MeshImpact {
+  double restitution;
+  double contact_time;  // s, steps with a mesh contact × dt
+  Vec3 velocity_after;
+  Vec3 spin_after;
+};
+
+// A sphere sent along −normal at `speed` onto `target` (a point of the mesh
+// whose contact normal is `normal`), starting 20 steps of flight away.
+MeshImpact mesh_impact(const geometry::TriangleMesh& mesh, Vec3 target, Vec3 normal, double e, Vec3 tangential_velocity = {0, 0, 0},
+                       double friction = 0)
+{
+  const double m = sphere_mass(radius, density), speed = 0.5;
+  const double zeta = damping_ratio_for(e);
+  const double t_c = M_PI / (std::sqrt(stiffness / m) * std::sqrt(1 - zeta * zeta));
+  const double dt = t_c / 2000;
+  const Vec3 start = target + (radius + 20 * speed * dt) * normal;
+  const Vec3 velocity = tangential_velocity - speed * normal;
+  DemHarness h(spheres({start}, {velocity}, radius, density), stiffness, {zeta, 2.0 / 7.0, 0.0, friction, 0.0}, {}, -0.05, 0.05);
+  h.use_meshes({mesh}, stiffness);
+  long long touching_steps = 0;
+  for (int k = 0; k < 8000; ++k) {
+    h.step(dt);
+    touching_steps += h.last_meshes().contacts.wall_contacts > 0 ? 1 : 0;
+    EXPECT_LE(h.last_meshes().contacts.wall_contacts, 1) << "one sphere, one contact: a feature was counted twice";
+  }
+  return {dot(h.velocities()[0], normal) / speed, touching_steps * dt, h.velocities()[0], h.angular_velocities()[0]};
+}
+
+double closed_form_contact_time(double e)
+{
+  const double zeta = damping_ratio_for(e);
+  return M_PI / (std::sqrt(stiffness / sphere_mass(radius, density)) * std::sqrt(1 - zeta * zeta));
+}
+
+struct Target {
+  const char* where;
+  Vec3 point;
+};
+
+class FloorImpact : public ::testing::TestWithParam<std::tuple<double, int>> {};
+
+TEST_P(FloorImpact, EqualsTheClosedFormOnFacesEdgesAndVertices)
+{
+  const auto [e, which] = GetParam();
+  // Squares of 2 mm: smaller than the sphere, so several triangles lie within its reach.
+  const geometry::TriangleMesh floor = floor_mesh(0.01, 10);
+  const Target targets[] = {{"face", {0.0013, 0.0005, 0}},
+                            {"diagonal edge", {0.0011, 0.0011, 0}},
+                            {"grid-line edge", {0.0013, 0.002, 0}},
+                            {"vertex of six triangles", {0.002, 0.002, 0}}};
+  const Target& target = targets[which];
+  const MeshImpact m = mesh_impact(floor, target.point, {0, 0, 1}, e);
+  const double t_c = closed_form_contact_time(e);
+  // The tolerances: 0.5% on e, 1% on t_c. The contact time is
+  // counted in whole steps (1/2000 of t_c); a feature counted twice would
+  // double the stiffness and shorten t_c by 29%.
+  EXPECT_NEAR(m.restitution, e, 0.005 * e) << target.where;
+  EXPECT_NEAR(m.contact_time, t_c, 0.01 * t_c) << target.where;
+}
+
+INSTANTIATE_TEST_SUITE_P(RestitutionSweep, FloorImpact,
+                         ::testing::Combine(::testing::Values(0.1, 0.5, 0.9, 1.0), ::testing::Values(0, 1, 2, 3)));
+
+TEST(MeshWall, ConvexEdgeAndCornerOfACubeGiveOneContactOfTheLinearLaw)
+{
+  // Cube [-5, 5]³ mm (two triangles per face); the normal at an edge or a
+  // corner is the bisector, and the sphere feels one point contact there.
+  const geometry::TriangleMesh cube = geometry::make_box_mesh("cube", {-0.005, -0.005, -0.005}, {0.005, 0.005, 0.005});
+  const double e = 0.5;
+  const double s2 = 1 / std::sqrt(2.0), s3 = 1 / std::sqrt(3.0);
+  const MeshImpact edge = mesh_impact(cube, {0.005, 0.001, 0.005}, {s2, 0, s2}, e);
+  const MeshImpact corner = mesh_impact(cube, {0.005, 0.005, 0.005}, {s3, s3, s3}, e);
+  const double t_c = closed_form_contact_time(e);
+  EXPECT_NEAR(edge.restitution, e, 0.005 * e);  // tolerances as above
+  EXPECT_NEAR(edge.contact_time, t_c, 0.01 * t_c);
+  EXPECT_NEAR(corner.restitution, e, 0.005 * e);
+  EXPECT_NEAR(corner.contact_time, t_c, 0.01 * t_c);
+}
+
+TEST(MeshWall, ObliqueSlidingImpactEqualsTheAnalyticPlane)
+{
+  // Sliding regime (tangential speed 3× the normal one, μ = 0.1): rebound
+  // velocity and spin against a plane wall z = 0 in the same harness.
+  const double e = 0.8, mu = 0.1;
+  const Vec3 tangential{1.5, 0.4, 0};
+  const MeshImpact mesh = mesh_impact(floor_mesh(0.01, 10), {0.0011, 0.0011, 0}, {0, 0, 1}, e, tangential, mu);
+
+  const double zeta = damping_ratio_for(e), dt = closed_form_contact_time(e) / 2000, speed = 0.5;
+  const Vec3 start{0.0011, 0.0011, radius + 20 * speed * dt};
+  DemHarness plane(spheres({start}, {tangential - Vec3{0, 0, speed}}, radius, density), stiffness, {zeta, 2.0 / 7.0, 0.0, mu, 0.0},
+                   {plane_wall({0, 0, 0}, {0, 0, 1}, stiffness)}, -0.05, 0.05);
+  for (int k = 0; k < 8000; ++k) plane.step(dt);
+  const Vec3 v = plane.velocities()[0], w = plane.angular_velocities()[0];
+  // The same law on the same plane: equal up to round-off in the closest
+  // point (1e-9 relative is far below any physical tolerance).
+  for (int d = 0; d < 3; ++d) {
+    EXPECT_NEAR((&mesh.velocity_after.x)[d], (&v.x)[d], 1e-9 * norm(v));
+    EXPECT_NEAR((&mesh.spin_after.x)[d], (&w.x)[d], 1e-9 * norm(w));
+  }
+  EXPECT_GT(norm(w), 100.0);  // it did spin up: friction acted
+}
+
+TEST(MeshWall, BeadHeldOnARotatingDiscGivesCoulombTorqueAndArchardWear)
+{
+  // A disc of radius 60 mm, top face at z = 0, turning at ω about z; a bead
+  // held at ρ = 40 mm (its horizontal velocity and spin zeroed every step)
+  // rests on it under gravity, so F_n = m·g and the disc slides under it at
+  // ω·ρ. Closed forms: torque on the disc −μ·F_n·ρ; wear volume
+  // (k/H)·F_n·ω·ρ·t (VALIDATION.md §8).
+  const double omega = 10.0, rho = 0.04, mu = 0.5, k_over_h = 1e-12, g = 9.81;
+  geometry::TriangleMesh disc;
+  disc.name = "disc";
+  const geometry::Revolution around{{0, 0, 0}, 64};
+  geometry::add_ring(disc, around, 0, 0, 0.06, 6, true);
+  geometry::add_ring(disc, around, -0.01, 0, 0.06, 6, false);
+  geometry::add_tube(disc, around, 0.06, -0.01, 0, 1, false);
+
+  const double m = sphere_mass(radius, density);
+  const double dt = closed_form_contact_time(0.1) / 200;
+  DemHarness h(spheres({{rho, 0, radius - m * g / stiffness}}, {{0, 0, 0}}, radius, density), stiffness,
+               {damping_ratio_for(0.1), 2.0 / 7.0, 0.0, mu, 0.0}, {}, -0.1, 0.1);
+  h.use_meshes({disc}, stiffness, {omega}, {0, 0, 0}, {0, 0, 1}, k_over_h);
+  const auto hold = [&] {
+    auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), h.state().velocity);
+    auto w = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), h.state().angular_velocity);
+    v(0, 0) = v(0, 1) = 0;
+    w(0, 0) = w(0, 1) = w(0, 2) = 0;
+    Kokkos::deep_copy(h.state().velocity, v);
+    Kokkos::deep_copy(h.state().angular_velocity, w);
+  };
+  const auto wear_volume = [&] {
+    const auto depth = h.wear_depth();
+    double volume = 0;
+    for (std::size_t t = 0; t < depth.size(); ++t) {
+      const auto& tri = disc.triangles[t];
+      volume += depth[t] * 0.5 * (disc.vertices[tri[1]] - disc.vertices[tri[0]]).cross(disc.vertices[tri[2]] - disc.vertices[tri[0]]).norm();
+    }
+    return volume;
+  };
+  for (int k = 0; k < 2000; ++k) {  // settle: 10 contact times at ζ(e = 0.1)
+    h.step(dt, {0, 0, -g});
+    hold();
+  }
+  const double wear_before = wear_volume();
+  double torque_sum = 0;
+  const int steps = 4000;
+  for (int k = 0; k < steps; ++k) {
+    h.step(dt, {0, 0, -g});
+    hold();
+    torque_sum += h.last_meshes().torque[0];
+  }
+  const double F_n = m * g, duration = steps * dt;
+  // 0.5%: the contact is settled (its normal oscillation decays by e per
+  // contact time: 1e-10 after the settling), the sliding is steady, and the
+  // friction is at its Coulomb limit every step; what remains is the
+  // contact point's radius ρ to within the overlap (2.5e-7 relative).
+  EXPECT_NEAR(torque_sum / steps, -mu * F_n * rho, 0.005 * mu * F_n * rho);
+  const double expected_wear = k_over_h * F_n * omega * rho * duration;
+  EXPECT_NEAR(wear_volume() - wear_before, expected_wear, 0.005 * expected_wear);
+  EXPECT_NEAR(h.positions()[0].x, rho, 1e-9);  // held in place
+}
+
+}  // namespace
+}  // namespace millsim::testing
