@@ -1,0 +1,74 @@
+// The HIG5 generator against the closed forms of its solids: the enclosed
+// volume π·R²·H (PARAMETERS.md: 6.2 L), the volume of the faceted casing from
+// the divergence theorem (inscribed polygon: N/2·R²·sin(2π/N)·H), normals out
+// of the solids (into the media), and the parts that must exist.
+
+#include "geometry/hig5_mill.hpp"
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace millsim::geometry {
+namespace {
+
+// ∮ x·n dA / 3 over a mesh: its enclosed volume, negative when the normals
+// point inwards.
+double signed_volume(const TriangleMesh& m)
+{
+  double v = 0;
+  for (const auto& t : m.triangles) v += m.vertices[t[0]].dot(m.vertices[t[1]].cross(m.vertices[t[2]])) / 6;
+  return v;
+}
+
+TEST(Hig5Mill, DefaultEnclosesThePapersVolume)
+{
+  const Hig5Mill mill = make_hig5_mill({});
+  EXPECT_NEAR(mill.enclosed_volume, 6.2e-3, 0.001 * 6.2e-3);  // 0.3508 m rounds the height to 0.1 mm
+  ASSERT_EQ(mill.discs.size(), 9u);
+  EXPECT_EQ(mill.discs.front().name, "disc_1");
+  EXPECT_EQ(mill.casing.name, "casing");
+  EXPECT_EQ(mill.shaft.name, "shaft");
+  // Chamber = enclosed − shaft − nine disc annuli, by hand.
+  const double shaft = M_PI * 0.02 * 0.02 * (0.3508 - 0.02), discs = 9 * M_PI * (0.06 * 0.06 - 0.02 * 0.02) * 0.01;
+  EXPECT_NEAR(mill.chamber_volume, mill.enclosed_volume - shaft - discs, 1e-12);
+  EXPECT_GT(mill.triangle_count(), 1000u);
+}
+
+TEST(Hig5Mill, CasingNormalsPointInwardAndEncloseThePolygonPrism)
+{
+  Hig5Dimensions d;
+  const Hig5Mill mill = make_hig5_mill(d);
+  const int n = static_cast<int>(std::ceil(2 * M_PI * 0.075 / d.element_size - 1e-9));
+  const double prism = 0.5 * n * 0.075 * 0.075 * std::sin(2 * M_PI / n) * d.chamber_height;
+  EXPECT_NEAR(signed_volume(mill.casing), -prism, 1e-9 * prism);  // closed, wound inwards: −V to round-off
+}
+
+TEST(Hig5Mill, DiscNormalsPointOutOfTheDisc)
+{
+  const Hig5Mill mill = make_hig5_mill({});
+  for (const auto& disc : mill.discs) {
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (const auto& v : disc.vertices) centre += v;
+    centre /= static_cast<double>(disc.vertices.size());
+    for (const auto& t : disc.triangles) {
+      const Eigen::Vector3d a = disc.vertices[t[0]], b = disc.vertices[t[1]], c = disc.vertices[t[2]];
+      const Eigen::Vector3d normal = (b - a).cross(c - a), mid = (a + b + c) / 3;
+      EXPECT_GT(normal.dot(mid - centre), 0) << disc.name;
+    }
+  }
+}
+
+TEST(Hig5Mill, RefusesPartsThatDoNotFit)
+{
+  Hig5Dimensions d;
+  d.disc_diameter = 0.16;
+  EXPECT_THROW(make_hig5_mill(d), std::invalid_argument);
+  d = {};
+  d.disc_spacing = 0.05;  // nine discs reach above the lid
+  EXPECT_THROW(make_hig5_mill(d), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace millsim::geometry
