@@ -8,6 +8,7 @@ add_library(millsim_solver STATIC
   coupling/particle_transfer.cpp
   dem/dem_model.cpp
   dem/insertion.cpp
+  dem/mesh_parts.cpp
   errors.cpp
   io/atomic_file.cpp
   io/hdf5_file.cpp
@@ -15,6 +16,7 @@ add_library(millsim_solver STATIC
   io/spectrum_output.cpp
   io/timeseries_writer.cpp
   run/phase_timers.cpp
+  run/power_meter.cpp
   run/progress_meter.cpp
   run/simulation.cpp
   run/world.cpp

@@ -19,6 +19,27 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// The mesh parts as `millsim check` lists them: triangles per part, and the
+// mill's enclosed and chamber volumes.
+std::string mesh_summary(const dem::MeshParts& meshes)
+{
+  std::string text = "\n# Mesh parts:";
+  std::size_t total = 0;
+  for (const auto& part : meshes.parts) {
+    text += " " + part.mesh.name + " (" + std::to_string(part.mesh.triangles.size()) + (part.rotation.turns() ? " triangles, turning)" : " triangles)");
+    total += part.mesh.triangles.size();
+  }
+  char line[256];
+  std::snprintf(line, sizeof line, "; %zu triangles in all.\n", total);
+  text += line;
+  if (meshes.enclosed_volume > 0) {
+    std::snprintf(line, sizeof line, "# The mill encloses %.4g L; shaft and discs leave %.4g L for media and fluid.\n",
+                  1e3 * meshes.enclosed_volume, 1e3 * meshes.chamber_volume);
+    text += line;
+  }
+  return text;
+}
+
 // Kokkos for the lifetime of a subcommand that launches kernels.
 class KokkosSession {
 public:
@@ -121,14 +142,17 @@ int run_cli(int argc, const char* const* argv, const CliEnvironment& env)
     if (check->parsed()) {
       // Plan the insertion too: whether the particles fit is part of the scene.
       std::string report;
+      const dem::MeshParts meshes = dem::build_mesh_parts(scene);
+      if (!meshes.parts.empty()) report += mesh_summary(meshes);
       if (scene.particles) {
-        const dem::InsertionReport r = dem::insert_particles(scene).report;
+        const dem::MeshClearance clearance(meshes.parts);
+        const dem::InsertionReport r = dem::insert_particles(scene, meshes.parts.empty() ? nullptr : &clearance).report;
         char text[320];
         std::snprintf(text, sizeof text,
                       "\n# A run inserts %zu particles (%.6g kg, packing fraction %.4f of particles.region, %zu lattice sites)\n"
                       "# and steps with a time step of %.6g s.\n",
                       r.count, r.mass, r.packing_fraction, r.lattice_sites, scene.time_step);
-        report = text;
+        report += text;
       }
       env.out << scene::resolved_scene_toml(scene.resolved, millsim_version()) << report;
       return exit_success;

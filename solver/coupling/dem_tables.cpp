@@ -29,16 +29,21 @@ AnalyticWall wall_of(const scene::Scene& scene, WallShape shape, const scene::Ve
   w.radius = radius;
   w.media_inside = media_inside ? 1 : 0;
   w.material = material;
-  // The wall side of the series spring is the stiffness factor of a sphere of
-  // the wall's material with the particle's radius: s_w = κ·K_w·r.
-  if (scene.contact.normal_stiffness)
-    w.stiffness_constant = 2 * *scene.contact.normal_stiffness;
-  else
-    w.stiffness_per_radius = scene.stiffness_factor(material, 1.0);
+  const WallStiffness s = wall_stiffness(scene, material);
+  w.stiffness_per_radius = s.per_radius;
+  w.stiffness_constant = s.constant;
   return w;
 }
 
 }  // namespace
+
+WallStiffness wall_stiffness(const scene::Scene& scene, int material)
+{
+  // The wall side of the series spring is the stiffness factor of a sphere of
+  // the wall's material with the particle's radius: s_w = κ·K_w·r.
+  if (scene.contact.normal_stiffness) return {0, 2 * *scene.contact.normal_stiffness};
+  return {scene.stiffness_factor(material, 1.0), 0};
+}
 
 View<AnalyticWall*> upload_walls(const scene::Scene& scene)
 {

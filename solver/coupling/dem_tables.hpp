@@ -11,6 +11,14 @@ namespace millsim::coupling {
 
 MaterialPairTable upload_material_pairs(const scene::Scene& scene);
 
+// Wall side of the series spring for a particle of radius r:
+// s_w = per_radius·r + constant (one of the two is 0).
+struct WallStiffness {
+  Real per_radius;  // N/m²
+  Real constant;    // N/m
+};
+WallStiffness wall_stiffness(const scene::Scene& scene, int material);
+
 // The scene's plane and cylinder walls, plus the six faces of the domain when
 // domain.wall_material is set.
 View<AnalyticWall*> upload_walls(const scene::Scene& scene);

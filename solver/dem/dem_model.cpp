@@ -27,7 +27,7 @@ std::string percent(double ratio)
 
 }  // namespace
 
-DemModel::DemModel(const scene::Scene& scene, ParticleState& state)
+DemModel::DemModel(const scene::Scene& scene, ParticleState& state, const MeshParts& meshes)
     : search_(grid_for(scene, state.size()), scene.contact.skin_ratio * 0.5 * scene.particles->largest_diameter(), state.size()),
       pairs_(coupling::upload_material_pairs(scene)),
       walls_device_(coupling::upload_walls(scene)),
@@ -35,6 +35,23 @@ DemModel::DemModel(const scene::Scene& scene, ParticleState& state)
       domain_(*scene.domain)
 {
   if (walls_device_.extent(0) > 0) wall_contacts_ = WallContacts(state.size(), walls_device_.extent(0));
+  if (!meshes.parts.empty()) {
+    std::vector<coupling::MeshPartInput> inputs;
+    for (const auto& part : meshes.parts) {
+      const coupling::WallStiffness k = coupling::wall_stiffness(scene, part.material);
+      const auto& r = part.rotation;
+      inputs.push_back({&part.mesh, part.material, k.per_radius, k.constant, {r.axis_point[0], r.axis_point[1], r.axis_point[2]},
+                        {r.axis[0], r.axis[1], r.axis[2]}});
+      rotations_.push_back(r);
+    }
+    try {
+      mesh_walls_ = coupling::upload_mesh_walls(inputs, 0.5 * scene.particles->largest_diameter(), scene.wear_coefficient);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(InputIssue{scene.resolved.file, 0, "mesh_walls", "", e.what()});
+    }
+    mesh_contacts_ = MeshContacts(state.size());
+    angular_velocity_.assign(rotations_.size(), 0.0);
+  }
   spectrum_.lowest_energy = scene.spectrum.lowest_energy;
   spectrum_.bins_per_decade = scene.spectrum.bins_per_decade;
   spectrum_.counts = View<long long*>("millsim::collision_counts",
@@ -46,6 +63,7 @@ void DemModel::update_contact_search(ParticleState& state, long long step, doubl
   if (!search_.needs_rebuild(state)) return;
   const int outside = search_.rebuild(state);
   if (walls_device_.extent(0) > 0) wall_contacts_.update(state, walls_device_, search_.skin(), search_.permutation());
+  if (!rotations_.empty()) mesh_contacts_.reorder(search_.permutation());
   if (outside > 0)
     throw SimulationError(step, time, std::to_string(outside) + " particle(s)",
                           "left the domain [" + scene::format_value(domain_.lower) + ", " + scene::format_value(domain_.upper) +
@@ -57,12 +75,38 @@ void DemModel::compute_forces(ParticleState& state, Real dt, long long step, dou
   particles_ = particle_contact_forces(state, search_.list(), pairs_, dt, spectrum_);
   if (walls_device_.extent(0) > 0)
     walls_ = wall_contact_forces(state, wall_contacts_, walls_device_, pairs_, dt);
-  const ContactSummary& worst = walls_.max_overlap_ratio > particles_.max_overlap_ratio ? walls_ : particles_;
-  if (worst.max_overlap_ratio > max_overlap_ratio_)
-    throw SimulationError(step, time, "particle " + std::to_string(coupling::particle_id_at(state, worst.worst_particle)),
-                          "overlap of " + percent(worst.max_overlap_ratio) + " of the radius exceeds contact.max_overlap_ratio (" +
+  if (!rotations_.empty()) {
+    std::vector<double> angle(rotations_.size());
+    for (std::size_t p = 0; p < rotations_.size(); ++p) {
+      angle[p] = rotations_[p].angle(time);
+      angular_velocity_[p] = rotations_[p].angular_velocity(time);
+    }
+    coupling::set_part_motion(mesh_walls_, host_parts_, angle, angular_velocity_);
+    meshes_ = mesh_contact_forces(state, mesh_walls_, mesh_contacts_, pairs_, dt);
+  }
+  const ContactSummary* worst = walls_.max_overlap_ratio > particles_.max_overlap_ratio ? &walls_ : &particles_;
+  if (meshes_.contacts.max_overlap_ratio > worst->max_overlap_ratio) worst = &meshes_.contacts;
+  if (worst->max_overlap_ratio > max_overlap_ratio_)
+    throw SimulationError(step, time, "particle " + std::to_string(coupling::particle_id_at(state, worst->worst_particle)),
+                          "overlap of " + percent(worst->max_overlap_ratio) + " of the radius exceeds contact.max_overlap_ratio (" +
                               percent(max_overlap_ratio_) + "): the contact is too soft for the impact, or the time step too large");
 }
+
+std::vector<double> DemModel::drive_torques() const
+{
+  std::vector<double> torques(rotations_.size());
+  for (std::size_t p = 0; p < torques.size(); ++p) torques[p] = -meshes_.torque[p];
+  return torques;
+}
+
+double DemModel::drive_power() const
+{
+  double power = 0;
+  for (std::size_t p = 0; p < rotations_.size(); ++p) power += -meshes_.torque[p] * angular_velocity_[p];
+  return power;
+}
+
+std::vector<double> DemModel::wear_depth() const { return rotations_.empty() ? std::vector<double>{} : coupling::download_wear(mesh_walls_); }
 
 std::vector<long long> DemModel::collision_counts() const { return coupling::download_counts(spectrum_.counts); }
 

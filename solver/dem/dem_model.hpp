@@ -4,6 +4,9 @@
 // to them (overlap, particles leaving the domain).
 
 #include "kernels/contact_forces.hpp"
+#include "kernels/mesh_contact.hpp"
+#include "mesh_parts.hpp"
+#include "solver/coupling/mesh_upload.hpp"
 #include "solver/scene/scene.hpp"
 
 #include <optional>
@@ -14,20 +17,28 @@ namespace millsim::dem {
 
 class DemModel {
 public:
-  DemModel(const scene::Scene& scene, ParticleState& state);
+  DemModel(const scene::Scene& scene, ParticleState& state, const MeshParts& meshes);
 
   // Rebuilds the neighbour list (and reorders the particles) when some
   // particle has moved half the skin. Throws SimulationError when a particle
   // has left the domain.
   void update_contact_search(ParticleState& state, long long step, double time);
 
-  // Forces and torques at the current positions from particle and wall
-  // contacts. Throws SimulationError for an overlap above
-  // contact.max_overlap_ratio.
+  // Forces and torques at the current positions from particle, wall and mesh
+  // contacts, with the mesh parts at their angles at `time`. Throws
+  // SimulationError for an overlap above contact.max_overlap_ratio.
   void compute_forces(ParticleState& state, Real dt, long long step, double time);
 
   const ContactSummary& last_particle_contacts() const { return particles_; }
   const ContactSummary& last_wall_contacts() const { return walls_; }
+  // Walls and meshes together.
+  long long last_wall_contact_count() const { return walls_.wall_contacts + meshes_.contacts.wall_contacts; }
+  // Torque the drive applies to each mesh part about its axis, N·m, at the
+  // last force evaluation (minus the contacts' torque on the part), and the
+  // power it delivers, Σ T·ω, W.
+  std::vector<double> drive_torques() const;
+  double drive_power() const;
+  std::vector<double> wear_depth() const;  // m, per triangle, parts in order
   long long rebuild_count() const { return search_.rebuild_count(); }
   std::vector<long long> collision_counts() const;
 
@@ -36,6 +47,12 @@ private:
   MaterialPairTable pairs_;
   View<AnalyticWall*> walls_device_;
   WallContacts wall_contacts_;
+  std::vector<scene::PartRotation> rotations_;
+  MeshWalls mesh_walls_;
+  coupling::HostParts host_parts_;
+  MeshContacts mesh_contacts_;
+  MeshContactSummary meshes_{};
+  std::vector<double> angular_velocity_;  // rad/s, of each part at the last evaluation
   CollisionSpectrum spectrum_;
   Real max_overlap_ratio_;
   scene::Box domain_;

@@ -96,7 +96,7 @@ bool clear_of_walls(const scene::Scene& s, const Vector3& x, double r)
   return true;
 }
 
-std::vector<Vector3> lattice_sites(const scene::Scene& s, double site_radius)
+std::vector<Vector3> lattice_sites(const scene::Scene& s, double site_radius, const MeshClearance* meshes)
 {
   const scene::Region& region = s.particles->region;
   const scene::Box bounds = region.bounding_box();
@@ -113,14 +113,15 @@ std::vector<Vector3> lattice_sites(const scene::Scene& s, double site_radius)
       for (long long ix = 0; ix < cells[0]; ++ix)
         for (const auto& b : basis) {
           const Vector3 x{lo[0] + site_radius + (ix + b[0]) * a, lo[1] + site_radius + (iy + b[1]) * a, lo[2] + site_radius + (iz + b[2]) * a};
-          if (inside_region(region, x, site_radius) && clear_of_walls(s, x, site_radius)) sites.push_back(x);
+          if (inside_region(region, x, site_radius) && clear_of_walls(s, x, site_radius) && (!meshes || meshes->clear(x, site_radius)))
+            sites.push_back(x);
         }
   return sites;
 }
 
 }  // namespace
 
-Insertion insert_particles(const scene::Scene& s)
+Insertion insert_particles(const scene::Scene& s, const MeshClearance* meshes)
 {
   const scene::ParticleBlock& block = *s.particles;
   const scene::Material& material = s.materials[block.material];
@@ -159,7 +160,7 @@ Insertion insert_particles(const scene::Scene& s)
   }
 
   const double site_radius = 0.5 * block.largest_diameter();
-  std::vector<Vector3> sites = lattice_sites(s, site_radius);
+  std::vector<Vector3> sites = lattice_sites(s, site_radius, meshes);
   if (diameters.size() > sites.size()) {
     const std::string key = block.count ? "particles.count" : "particles.mass";
     const auto& entry = s.resolved.values.at(key);

@@ -4,6 +4,7 @@
 // two spheres overlap, in an order shuffled with the scene's seed. Host only,
 // so `millsim check` can report what a run would insert.
 
+#include "mesh_parts.hpp"
 #include "solver/coupling/particle_transfer.hpp"
 #include "solver/scene/scene.hpp"
 
@@ -24,7 +25,8 @@ struct Insertion {
 };
 
 // Throws InputError (naming particles.count or particles.mass) when the
-// region holds fewer lattice sites than spheres are asked for.
-Insertion insert_particles(const scene::Scene& scene);
+// region holds fewer lattice sites than spheres are asked for. Sites whose
+// sphere would cut a mesh part (at angle 0) are left out when `meshes` is given.
+Insertion insert_particles(const scene::Scene& scene, const MeshClearance* meshes = nullptr);
 
 }  // namespace millsim::dem

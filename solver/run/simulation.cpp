@@ -3,6 +3,7 @@
 #include "kernels/motion_integration.hpp"
 #include "kernels/state_diagnostics.hpp"
 #include "phase_timers.hpp"
+#include "power_meter.hpp"
 #include "progress_meter.hpp"
 #include "solver/build_info.hpp"
 #include "solver/coupling/particle_transfer.hpp"
@@ -16,7 +17,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <Eigen/Geometry>
+
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 
@@ -44,11 +48,19 @@ std::string utc_now()
   return text;
 }
 
-io::MeshSnapshot mesh_snapshot(const geometry::TriangleMesh& mesh)
+// A mesh as written to a frame, turned by `angle` about the part's axis.
+io::MeshSnapshot mesh_snapshot(const geometry::TriangleMesh& mesh, const scene::PartRotation& rotation = {}, double angle = 0)
 {
   io::MeshSnapshot snapshot;
   snapshot.name = mesh.name;
-  for (const auto& v : mesh.vertices) snapshot.vertices.insert(snapshot.vertices.end(), {v.x(), v.y(), v.z()});
+  const Eigen::Vector3d point(rotation.axis_point[0], rotation.axis_point[1], rotation.axis_point[2]);
+  const Eigen::Vector3d axis(rotation.axis[0], rotation.axis[1], rotation.axis[2]);
+  const double c = std::cos(angle), s = std::sin(angle);
+  for (const auto& v : mesh.vertices) {
+    const Eigen::Vector3d d = v - point;
+    const Eigen::Vector3d x = point + c * d + s * axis.cross(d) + (1 - c) * axis.dot(d) * axis;  // Rodrigues
+    snapshot.vertices.insert(snapshot.vertices.end(), {x.x(), x.y(), x.z()});
+  }
   for (const auto& t : mesh.triangles) snapshot.triangles.insert(snapshot.triangles.end(), {t[0], t[1], t[2]});
   return snapshot;
 }
@@ -69,6 +81,8 @@ const std::vector<io::Column> timeseries_columns = {
     {"wall_contacts", "-"},
     {"max_overlap_ratio", "-"},
     {"neighbor_rebuilds", "-"},
+    {"drive_torque", "N·m"},  // mean over the steps since the previous row
+    {"power", "W"},           // likewise
 };
 
 class Run {
@@ -93,7 +107,8 @@ public:
       // before anything is written.
       world_ = build_world(scene_);
       if (scene_.particles) {
-        dem_.emplace(scene_, world_.particles);
+        dem_.emplace(scene_, world_.particles, world_.meshes);
+        power_.emplace(scene_.power_window_start);
         dem_->update_contact_search(world_.particles, 0, 0.0);
         dem_->compute_forces(world_.particles, dt_, 0, 0.0);
         report_insertion();
@@ -151,6 +166,11 @@ private:
       }
       auto timer = timers_.measure("contact forces");
       dem_->compute_forces(world_.particles, dt_, step, step * dt_);
+      if (!world_.meshes.parts.empty()) {
+        double torque = 0;
+        for (double t : dem_->drive_torques()) torque += t;
+        power_->add(step * dt_, torque, dem_->drive_power());
+      }
     } else {
       clear_forces(world_.particles);
     }
@@ -186,11 +206,13 @@ private:
     frame.step = step;
     frame.point_sets.push_back(coupling::particle_snapshot(world_.particles));
     for (const auto& wall : world_.walls) frame.meshes.push_back(mesh_snapshot(wall));
+    add_mesh_parts(frame, t);
     ContactSummary pairs, walls;
     long long rebuilds = 0;
     if (dem_) {
       pairs = dem_->last_particle_contacts();
       walls = dem_->last_wall_contacts();
+      walls.wall_contacts = dem_->last_wall_contact_count();
       rebuilds = dem_->rebuild_count();
       const io::SpectrumTable spectrum =
           io::spectrum_table(scene_.spectrum.lowest_energy, scene_.spectrum.bins_per_decade, dem_->collision_counts(), t);
@@ -200,15 +222,56 @@ private:
       for (double c : spectrum.collisions) total_collisions_ += static_cast<long long>(c);
     }
     results_->write(frame);
+    const PowerMeter::Interval interval = power_ ? power_->take_interval() : PowerMeter::Interval{0, 0};
     const double total = totals.translational_kinetic_energy + totals.rotational_kinetic_energy + totals.potential_energy;
     const double n = static_cast<double>(std::max<std::size_t>(1, world_.particles.size()));
     const double contacts = static_cast<double>(pairs.touching_pairs);
     timeseries_->add_row({t, static_cast<double>(step), totals.translational_kinetic_energy, totals.rotational_kinetic_energy,
                           totals.potential_energy, total, totals.momentum[0], totals.momentum[1], totals.momentum[2], totals.max_speed, contacts,
                           2 * contacts / n, static_cast<double>(walls.wall_contacts), std::max(pairs.max_overlap_ratio, walls.max_overlap_ratio),
-                          static_cast<double>(rebuilds)});
+                          static_cast<double>(rebuilds), interval.torque, interval.power});
     last_output_step_ = step;
     write_summary("running", nullptr);
+  }
+
+  // The mesh parts at their angles at time t, with their wear depth.
+  void add_mesh_parts(io::ResultsFrame& frame, double t) const
+  {
+    if (world_.meshes.parts.empty() || !dem_) return;
+    const std::vector<double> wear = dem_->wear_depth();
+    std::size_t first = 0;
+    for (const auto& part : world_.meshes.parts) {
+      io::MeshSnapshot snapshot = mesh_snapshot(part.mesh, part.rotation, part.rotation.angle(t));
+      const std::size_t n = part.mesh.triangles.size();
+      snapshot.cell_fields.push_back({"wear_depth", "m", 1, std::vector<double>(wear.begin() + first, wear.begin() + first + n), {}, {}});
+      first += n;
+      frame.meshes.push_back(std::move(snapshot));
+    }
+  }
+
+  // Power statistics and wear per part, for summary.json.
+  void add_mill_summary(nlohmann::ordered_json& s) const
+  {
+    if (world_.meshes.parts.empty() || !dem_ || !power_) return;
+    s["power_window_s"] = {scene_.power_window_start, scene_.end_time};
+    s["power_samples"] = power_->window_samples();
+    s["power_W_mean"] = power_->window_power_mean();
+    s["power_W_std"] = power_->window_power_std();
+    s["torque_Nm_mean"] = power_->window_torque_mean();
+    const std::vector<double> wear = dem_->wear_depth();
+    nlohmann::ordered_json parts = nlohmann::ordered_json::object();
+    std::size_t t = 0;
+    for (const auto& part : world_.meshes.parts) {
+      double volume = 0, deepest = 0;
+      for (const auto& tri : part.mesh.triangles) {
+        const auto& v = part.mesh.vertices;
+        volume += wear[t] * 0.5 * (v[tri[1]] - v[tri[0]]).cross(v[tri[2]] - v[tri[0]]).norm();
+        deepest = std::max(deepest, wear[t]);
+        ++t;
+      }
+      parts[part.mesh.name] = {{"wear_volume_m3", volume}, {"max_wear_depth_m", deepest}};
+    }
+    s["wear"] = parts;
   }
 
   double wall_time() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count(); }
@@ -240,6 +303,7 @@ private:
       s["collisions"] = total_collisions_;
       s["particle_steps_per_second"] = wall_time() > 0 ? world_.particles.size() * static_cast<double>(s["steps"].get<long long>()) / wall_time() : 0.0;
     }
+    add_mill_summary(s);
     nlohmann::ordered_json phases = nlohmann::ordered_json::object();
     for (const auto& [name, seconds] : timers_.phases()) phases[name] = seconds;
     s["phase_times_s"] = phases;
@@ -263,6 +327,7 @@ private:
   const std::string started_at_;
   World world_;
   std::optional<dem::DemModel> dem_;
+  std::optional<PowerMeter> power_;
   long long total_collisions_ = 0;
   PhaseTimers timers_;
   std::optional<io::ResultsWriter> results_;

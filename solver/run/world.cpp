@@ -8,9 +8,11 @@ namespace millsim::run {
 World build_world(const scene::Scene& scene)
 {
   World world;
+  world.meshes = dem::build_mesh_parts(scene);
   coupling::InitialParticles initial;
   if (scene.particles) {
-    dem::Insertion insertion = dem::insert_particles(scene);
+    const dem::MeshClearance clearance(world.meshes.parts);
+    dem::Insertion insertion = dem::insert_particles(scene, world.meshes.parts.empty() ? nullptr : &clearance);
     initial = std::move(insertion.particles);
     world.insertion = insertion.report;
   }

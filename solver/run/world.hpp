@@ -5,6 +5,7 @@
 #include "geometry/triangle_mesh.hpp"
 #include "kernels/particle_state.hpp"
 #include "solver/dem/insertion.hpp"
+#include "solver/dem/mesh_parts.hpp"
 #include "solver/scene/scene.hpp"
 
 #include <vector>
@@ -14,7 +15,8 @@ namespace millsim::run {
 struct World {
   ParticleState particles;
   dem::InsertionReport insertion;
-  std::vector<geometry::TriangleMesh> walls;  // for output
+  std::vector<geometry::TriangleMesh> walls;  // static walls, for output
+  dem::MeshParts meshes;                      // mill and STL parts
 };
 
 World build_world(const scene::Scene& scene);

@@ -6,6 +6,7 @@
 #include "solver/errors.hpp"
 
 #include <algorithm>
+#include <filesystem>
 #include <cmath>
 
 namespace millsim::scene {
@@ -145,6 +146,7 @@ public:
       scene_.cylinder_walls.push_back({name, r.vector3(p + "point"), is_zero(axis) ? axis : unit(axis), r.real(p + "radius"),
                                        std::get<bool>(r.values.at(p + "media_inside").value), material_index(p + "material")});
     }
+    build_mesh_parts();
     if (r.sections.count("particles")) build_particles();
     build_time_step();
     if (!issues_.empty()) throw InputError(issues_);
@@ -152,6 +154,58 @@ public:
   }
 
 private:
+  PartRotation rotation(const std::string& p, const Vector3& axis_point, const Vector3& axis)
+  {
+    const ResolvedScene& r = scene_.resolved;
+    if (is_zero(axis)) fail(p + "axis", "expected a non-zero vector");
+    return {r.real(p + "speed_rpm"), r.real(p + "ramp_time"), r.real(p + "start_time"), axis_point, is_zero(axis) ? axis : unit(axis)};
+  }
+
+  void build_mesh_parts()
+  {
+    const ResolvedScene& r = scene_.resolved;
+    double latest_ramp_end = 0;
+    if (r.sections.count("mill")) {
+      const Vector3 base = r.vector3("mill.base_center");
+      MillSettings m{base,
+                     r.real("mill.chamber_diameter"),
+                     r.real("mill.chamber_height"),
+                     r.real("mill.shaft_diameter"),
+                     r.real("mill.disc_diameter"),
+                     r.real("mill.disc_thickness"),
+                     static_cast<int>(r.integer("mill.disc_count")),
+                     r.real("mill.disc_spacing"),
+                     r.real("mill.bottom_clearance"),
+                     r.real("mill.element_size"),
+                     material_index("mill.material"),
+                     rotation("mill.", base, {0, 0, 1})};
+      if (!(m.disc_diameter < m.chamber_diameter)) fail("mill.disc_diameter", "expected less than mill.chamber_diameter");
+      if (!(m.shaft_diameter < m.disc_diameter)) fail("mill.shaft_diameter", "expected less than mill.disc_diameter");
+      if (m.disc_count > 1 && !(m.disc_thickness < m.disc_spacing)) fail("mill.disc_thickness", "expected less than mill.disc_spacing");
+      if (!(m.bottom_clearance + (m.disc_count - 1) * m.disc_spacing + m.disc_thickness < m.chamber_height))
+        fail("mill.chamber_height", "expected above the top disc (bottom_clearance + (disc_count − 1)·disc_spacing + disc_thickness)");
+      latest_ramp_end = std::max(latest_ramp_end, m.agitator.start_time + m.agitator.ramp_time);
+      scene_.mill = m;
+    }
+    const std::filesystem::path folder = std::filesystem::path(r.file).parent_path();
+    for (const auto& name : r.table_names("mesh_walls")) {
+      const std::string p = "mesh_walls." + name + ".";
+      std::filesystem::path file = r.text(p + "file");
+      if (file.is_relative()) file = folder / file;
+      MeshWallSettings w{name, file.string(), r.real(p + "scale"), material_index(p + "material"),
+                         rotation(p, r.vector3(p + "axis_point"), r.vector3(p + "axis"))};
+      if (!std::filesystem::exists(file)) fail(p + "file", "expected an existing STL file; " + file.string() + " does not exist");
+      if (w.rotation.turns()) latest_ramp_end = std::max(latest_ramp_end, w.rotation.start_time + w.rotation.ramp_time);
+      scene_.mesh_walls.push_back(std::move(w));
+    }
+    scene_.power_window_start = r.has("power.window_start") ? r.real("power.window_start") : latest_ramp_end;
+    if (scene_.power_window_start >= scene_.end_time && (scene_.mill || !scene_.mesh_walls.empty()))
+      fail(r.has("power.window_start") ? "power.window_start" : "simulation.end_time",
+           "expected the steady window [power.window_start, simulation.end_time] to be non-empty (window_start " +
+               format_value(scene_.power_window_start) + " s)");
+    scene_.wear_coefficient = r.real("wear.coefficient");
+  }
+
   void fail(const std::string& path, std::string problem)
   {
     const auto it = scene_.resolved.values.find(path);
@@ -376,6 +430,26 @@ private:
 Scene load_scene(const std::string& file, const std::vector<std::string>& overrides)
 {
   return SceneBuilder(resolve_scene(file, overrides)).build();
+}
+
+}  // namespace millsim::scene
+
+namespace millsim::scene {
+
+double PartRotation::angular_velocity(double t) const
+{
+  const double omega = speed_rpm * 2 * M_PI / 60;
+  if (t <= start_time) return 0;
+  if (t >= start_time + ramp_time) return omega;
+  return omega * (t - start_time) / ramp_time;
+}
+
+double PartRotation::angle(double t) const
+{
+  const double omega = speed_rpm * 2 * M_PI / 60;
+  if (t <= start_time) return 0;
+  if (t <= start_time + ramp_time) return 0.5 * omega * (t - start_time) * (t - start_time) / ramp_time;
+  return 0.5 * omega * ramp_time + omega * (t - start_time - ramp_time);
 }
 
 }  // namespace millsim::scene

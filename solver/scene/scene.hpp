@@ -70,6 +70,37 @@ struct CylinderWall {
   int material;
 };
 
+// Prescribed rotation of a part: at rest until start_time, then a linear ramp
+// over ramp_time to speed_rpm, then constant.
+struct PartRotation {
+  double speed_rpm = 0;
+  double ramp_time = 0;   // s
+  double start_time = 0;  // s
+  Vector3 axis_point{0, 0, 0};  // m
+  Vector3 axis{0, 0, 1};        // unit
+  double angular_velocity(double t) const;  // rad/s at time t
+  double angle(double t) const;             // rad turned by time t
+  bool turns() const { return speed_rpm > 0; }
+};
+
+// The simplified HIG5 ([mill]); dimensions in m.
+struct MillSettings {
+  Vector3 base_center;
+  double chamber_diameter, chamber_height, shaft_diameter, disc_diameter, disc_thickness;
+  int disc_count;
+  double disc_spacing, bottom_clearance, element_size;
+  int material;
+  PartRotation agitator;
+};
+
+struct MeshWallSettings {
+  std::string name;
+  std::string file;  // as resolved against the scene file's folder
+  double scale;
+  int material;
+  PartRotation rotation;
+};
+
 struct SizeComponent {
   std::string name;
   bool gaussian;         // else uniform
@@ -136,6 +167,10 @@ struct Scene {
   std::vector<std::vector<PairProperties>> pairs;  // [material][material]
   std::vector<PlaneWall> plane_walls;
   std::vector<CylinderWall> cylinder_walls;
+  std::optional<MillSettings> mill;
+  std::vector<MeshWallSettings> mesh_walls;
+  double power_window_start;  // s
+  double wear_coefficient;    // k/H, 1/Pa
   std::optional<ParticleBlock> particles;
 
   long long step_count() const;          // steps to reach end_time

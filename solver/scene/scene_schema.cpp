@@ -100,6 +100,25 @@ const std::vector<SectionSpec>& scene_sections()
       {"cylinder_walls", Presence::Optional, true,
        "Infinite circular cylinders: `[cylinder_walls.NAME]`, the media inside (a casing) or outside (a shaft)."},
       {"cylinder_walls.*", Presence::Optional, false, "One cylinder wall."},
+      {"mill", Presence::Optional, false,
+       "The simplified HIG5 pilot mill (paper Sec. 3.4; dimensions marked assumed in PARAMETERS.md) as rigid "
+       "triangle meshes: the casing (wall, floor and lid; static) and the shaft with `disc_count` discs (the "
+       "bottom disc and the agitator discs), which turn about the vertical axis through `base_center` at "
+       "`speed_rpm`, reached by a linear ramp over `ramp_time` that begins at `start_time`. Parts in the "
+       "results: `casing`, `shaft`, `disc_1` (bottom) .. `disc_N`."},
+      {"mesh_walls", Presence::Optional, true,
+       "Rigid parts from STL files (ASCII or binary): `[mesh_walls.NAME]`, each one part with its own "
+       "material and motion (static, or turning about an axis like the mill's agitator)."},
+      {"mesh_walls.*", Presence::Optional, false, "One STL part."},
+      {"power", Presence::Always, false,
+       "Torque and power of the turning parts: T about each part's axis from every contact on it, each step; "
+       "P = T_drive·ω with T_drive the torque the drive applies (positive when the drive does work on the mill "
+       "contents). Time series in timeseries.csv; mean and standard deviation over the steady window "
+       "[window_start, end_time] in summary.json."},
+      {"wear", Presence::Always, false,
+       "Archard wear (paper Sec. 4.3) of every mesh triangle: depth rate (k/H)·p·|v_slide|, with p = F_n/A "
+       "of each contact on it. Per-triangle depth in the results as the cell field `wear_depth`, totals per "
+       "part in summary.json."},
       {"particles", Presence::Optional, false,
        "Spheres inserted at t = 0 without overlap: sites of a face-centred cubic lattice whose spacing is the "
        "largest diameter (plus 0.1% clearance), filling `region`, are taken in an order shuffled with "
@@ -184,6 +203,34 @@ const std::vector<KeySpec>& scene_keys()
       required_real("cylinder_walls.*.radius", "m", positive(), "Radius of the cylinder surface."),
       boolean("cylinder_walls.*.media_inside", true, "true: the particles are inside (a casing); false: outside (a shaft)."),
       required_string("cylinder_walls.*.material", "Name of a table in [materials]."),
+      required_string("mill.material", "Name of a table in [materials] (the paper's steel: DE–FE friction 0.5, rolling 0.01)."),
+      vector3("mill.base_center", "m", {0, 0, 0}, "Centre of the floor; the axis is vertical (+z) through it."),
+      real("mill.chamber_diameter", "m", 0.150, positive(), "Inner diameter of the casing (assumed)."),
+      real("mill.chamber_height", "m", 0.3508, positive(), "Floor to lid; the default encloses 6.2 L with the default diameter."),
+      real("mill.shaft_diameter", "m", 0.040, positive(), "Shaft diameter (assumed)."),
+      real("mill.disc_diameter", "m", 0.120, positive(), "Diameter of every disc (assumed)."),
+      real("mill.disc_thickness", "m", 0.010, positive(), "Thickness of every disc (assumed)."),
+      integer("mill.disc_count", "-", 9, closed(1, 30), "Discs on the shaft, the bottom one included (paper: 9)."),
+      real("mill.disc_spacing", "m", 0.039, positive(), "From one disc's bottom face to the next one's (assumed)."),
+      real("mill.bottom_clearance", "m", 0.020, positive(), "From the floor to the bottom disc's bottom face (assumed)."),
+      real("mill.element_size", "m", 0.01, positive(),
+           "Largest triangle edge along the surfaces (about); the circumference gets 2π·R/element_size segments."),
+      real("mill.speed_rpm", "rpm", 0.0, non_negative(), "Final speed of the shaft and discs (paper: 300, 450, 600 rpm water; 550 rpm slurry)."),
+      real("mill.ramp_time", "s", 0.5, non_negative(), "Duration of the linear ramp from rest to speed_rpm (paper: 0.5 s)."),
+      real("mill.start_time", "s", 0.0, non_negative(), "Time at which the ramp begins (e.g. after the media have settled)."),
+      required_string("mesh_walls.*.file", "STL file, relative to the scene file's folder or absolute."),
+      real("mesh_walls.*.scale", "-", 1.0, positive(), "Factor from the file's units to m (0.001 for a file in millimetres)."),
+      required_string("mesh_walls.*.material", "Name of a table in [materials]."),
+      vector3("mesh_walls.*.axis_point", "m", {0, 0, 0}, "A point of the rotation axis."),
+      vector3("mesh_walls.*.axis", "-", {0, 0, 1}, "Direction of the rotation axis (right-handed; need not be unit length)."),
+      real("mesh_walls.*.speed_rpm", "rpm", 0.0, non_negative(), "Final speed of the part (paper: 300, 450, 600 rpm water; 550 rpm slurry)."),
+      real("mesh_walls.*.ramp_time", "s", 0.5, non_negative(), "Duration of the linear ramp from rest to speed_rpm (paper: 0.5 s)."),
+      real("mesh_walls.*.start_time", "s", 0.0, non_negative(), "Time at which the ramp begins (e.g. after the media have settled)."),
+      optional_real("power.window_start", "s", non_negative(),
+                    "Start of the steady window for the power statistics (default: the end of the latest ramp)."),
+      real("wear.coefficient", "1/Pa", 0.0, non_negative(),
+           "k/H, Archard's wear coefficient over the hardness of the mill material (not in the paper: assumed per "
+           "scene; 0 turns wear off)."),
       required_string("particles.material", "Name of a table in [materials]."),
       optional_integer("particles.count", "-", closed(1, 1e8), "Number of spheres. Give this or mass."),
       optional_real("particles.mass", "kg", positive(), "Total mass of the spheres (paper: 8.93 kg water case). Give this or count."),

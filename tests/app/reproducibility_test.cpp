@@ -67,7 +67,7 @@ TEST(Reproducibility, TheBedHasContactsAndRebuilds)
   std::vector<double> values;
   std::stringstream row(last);
   for (std::string cell; std::getline(row, cell, ',');) values.push_back(std::stod(cell));
-  ASSERT_EQ(values.size(), 15u);
+  ASSERT_EQ(values.size(), 17u);
   EXPECT_GT(values[10], 50) << "particle contacts at the end";
   EXPECT_GT(values[12], 10) << "wall contacts at the end";
   EXPECT_GT(values[14], 5) << "neighbour-list rebuilds";

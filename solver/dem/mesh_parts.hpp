@@ -1,0 +1,42 @@
+#pragma once
+// The scene's rigid triangle-mesh parts: the generated HIG5 ([mill]) and the
+// STL parts ([mesh_walls]), each with its material and prescribed rotation.
+
+#include "geometry/triangle_mesh.hpp"
+#include "solver/scene/scene.hpp"
+
+#include <vector>
+
+namespace millsim::dem {
+
+struct MeshPart {
+  geometry::TriangleMesh mesh;  // at angle 0
+  int material;
+  scene::PartRotation rotation;
+};
+
+struct MeshParts {
+  std::vector<MeshPart> parts;
+  double enclosed_volume = 0;  // m³, of the mill casing (0 without [mill])
+  double chamber_volume = 0;   // m³, left for media and fluid
+};
+
+// Throws InputError naming the key (mill.*, mesh_walls.NAME.file) when a part
+// cannot be built or read.
+MeshParts build_mesh_parts(const scene::Scene& scene);
+
+// Whether a sphere at x of radius r stays clear of every part (at angle 0).
+class MeshClearance {
+public:
+  explicit MeshClearance(const std::vector<MeshPart>& parts);
+  bool clear(const scene::Vector3& x, double r) const;
+
+private:
+  struct Box {
+    double lower[3], upper[3];
+  };
+  std::vector<std::array<Eigen::Vector3d, 3>> triangles_;
+  std::vector<Box> boxes_;
+};
+
+}  // namespace millsim::dem

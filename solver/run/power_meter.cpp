@@ -1,0 +1,32 @@
+#include "power_meter.hpp"
+
+#include <cmath>
+
+namespace millsim::run {
+
+void PowerMeter::add(double t, double torque, double power)
+{
+  interval_torque_ += torque;
+  interval_power_ += power;
+  ++interval_count_;
+  if (t < window_start_) return;
+  ++window_count_;
+  const double n = static_cast<double>(window_count_);
+  const double delta = power - power_mean_;
+  power_mean_ += delta / n;
+  power_m2_ += delta * (power - power_mean_);
+  torque_mean_ += (torque - torque_mean_) / n;
+}
+
+PowerMeter::Interval PowerMeter::take_interval()
+{
+  const double n = static_cast<double>(interval_count_);
+  const Interval mean = interval_count_ ? Interval{interval_torque_ / n, interval_power_ / n} : Interval{0, 0};
+  interval_torque_ = interval_power_ = 0;
+  interval_count_ = 0;
+  return mean;
+}
+
+double PowerMeter::window_power_std() const { return window_count_ ? std::sqrt(power_m2_ / static_cast<double>(window_count_)) : 0.0; }
+
+}  // namespace millsim::run
