@@ -201,3 +201,80 @@ TEST(MeshWall, BeadHeldOnARotatingDiscGivesCoulombTorqueAndArchardWear)
 
 }  // namespace
 }  // namespace millsim::testing
+
+namespace millsim::testing {
+namespace {
+
+// A bed of 300 beads settled in a cylinder: the analytic cylinder and floor
+// against a 64-facet meshed tube and floor (VALIDATION: the same packed bed
+// within statistics).
+struct SettledBed {
+  double centre_height;  // m, mean z of the beads
+  double wall_contacts;  // at the end
+};
+
+SettledBed settle_in_cylinder(bool meshed, double shift)
+{
+  const double R = 0.008, r = 0.001, k = 2e3, e = 0.5;
+  std::vector<Vec3> x, v;
+  for (int layer = 0; x.size() < 300; ++layer)
+    for (double px = -R; px <= R; px += 2.2 * r)
+      for (double py = -R; py <= R; py += 2.2 * r)
+        if (std::hypot(px, py) < R - 1.2 * r && x.size() < 300) {
+          x.push_back({px + shift * r * (layer % 2), py, 1.2 * r + layer * 2.2 * r});
+          v.push_back({0, 0, 0});
+        }
+  const MaterialPair pair{damping_ratio_for(e), 2.0 / 7.0, 0.0, 0.3, 0.01};
+  std::vector<AnalyticWall> walls;
+  if (!meshed) {
+    AnalyticWall side{};
+    side.shape = WallShape::cylinder;
+    side.point = {0, 0, 0};
+    side.direction = {0, 0, 1};
+    side.radius = R;
+    side.media_inside = 1;
+    side.stiffness_constant = 2 * k;
+    walls = {plane_wall({0, 0, 0}, {0, 0, 1}, k), side};
+  }
+  DemHarness h(spheres(x, v, r, density), k, pair, walls, -0.05, 0.05);
+  if (meshed) {
+    geometry::TriangleMesh pot;
+    pot.name = "pot";
+    const geometry::Revolution around{{0, 0, 0}, 64};
+    // Facets inscribed in the circle would narrow it: the tube through the
+    // facets' midpoints has the analytic radius.
+    geometry::add_tube(pot, around, R / std::cos(M_PI / 64), 0, 0.06, 6, true);
+    geometry::add_ring(pot, around, 0, 0, R / std::cos(M_PI / 64), 4, true);
+    h.use_meshes({pot}, k);
+  }
+  const double m = sphere_mass(r, density);
+  const double dt = M_PI * std::sqrt(0.5 * m / k) / 30;
+  for (int step = 0; step < static_cast<int>(0.15 / dt); ++step) h.step(dt, {0, 0, -9.81});
+  double z = 0;
+  for (const Vec3& p : h.positions()) z += p.z;
+  return {z / 300, static_cast<double>(meshed ? h.last_meshes().contacts.wall_contacts : h.last_walls().wall_contacts)};
+}
+
+TEST(MeshWall, MeshedCylinderHoldsTheSameBedAsTheAnalyticOne)
+{
+  // Two realizations of each (start lattices shifted by 0.10 and 0.13 r in
+  // alternate layers): packings are chaotic, and one realization's mean
+  // height moves by 0.7% between such starts, its wall contacts by 5%.
+  SettledBed analytic{0, 0}, meshed{0, 0};
+  for (double shift : {0.10, 0.13}) {
+    const SettledBed a = settle_in_cylinder(false, shift), b = settle_in_cylinder(true, shift);
+    analytic = {analytic.centre_height + 0.5 * a.centre_height, analytic.wall_contacts + 0.5 * a.wall_contacts};
+    meshed = {meshed.centre_height + 0.5 * b.centre_height, meshed.wall_contacts + 0.5 * b.wall_contacts};
+  }
+  // The mean height within 2% (about four standard deviations of the
+  // difference of two such means; one bead layer is a third of the height),
+  // wall contacts within 15% (three).
+  EXPECT_NEAR(meshed.centre_height, analytic.centre_height, 0.02 * analytic.centre_height);
+  EXPECT_NEAR(meshed.wall_contacts, analytic.wall_contacts, 0.15 * analytic.wall_contacts);
+  EXPECT_GT(analytic.wall_contacts, 50);  // the bed rests on the floor and leans on the side
+  RecordProperty("centre_heights_m", std::to_string(analytic.centre_height) + " " + std::to_string(meshed.centre_height));
+  RecordProperty("wall_contacts", std::to_string(analytic.wall_contacts) + " " + std::to_string(meshed.wall_contacts));
+}
+
+}  // namespace
+}  // namespace millsim::testing
