@@ -150,7 +150,11 @@ MeshContactSummary mesh_contact_forces(const ParticleState& state, MeshWalls& wa
           const int bin = part.first_bin + cell[0] + part.bins[0] * (cell[1] + part.bins[1] * cell[2]);
           for (int k = bin_start(bin); k < bin_start(bin + 1); ++k) {
             const int t = bin_triangles(k);
+            // Farther from the triangle's plane than the radius: no contact,
+            // without the closest-point search.
             const Vec3 a{corners(t, 0), corners(t, 1), corners(t, 2)};
+            const Real height = dot(body - a, Vec3{corners(t, 9), corners(t, 10), corners(t, 11)});
+            if (!(height * height < r_i * r_i)) continue;
             const Vec3 b{corners(t, 3), corners(t, 4), corners(t, 5)};
             const Vec3 c{corners(t, 6), corners(t, 7), corners(t, 8)};
             const TrianglePoint q = closest_point_on_triangle(body, a, b, c);

@@ -57,7 +57,7 @@ struct MeshPart {
 
 struct MeshWalls {
   View<MeshPart*> parts;
-  View<Real* [9]> corners;  // m, body frame: a, b, c
+  View<Real* [12]> corners;  // m, body frame: a, b, c, then the unit normal (b − a) × (c − a)/|…|
   // part, then the ids of edges ab, bc, ca, then of vertices a, b, c (ids
   // unique over all parts: an edge or vertex shared by two triangles has one id)
   View<int* [7]> topology;

@@ -42,7 +42,7 @@ MeshWalls upload_mesh_walls(const std::vector<MeshPartInput>& parts, Real reach,
 
   MeshWalls walls;
   walls.parts = View<MeshPart*>("millsim::mesh_parts", parts.size());
-  walls.corners = View<Real* [9]>("millsim::mesh_corners", triangle_total);
+  walls.corners = View<Real* [12]>("millsim::mesh_corners", triangle_total);
   walls.topology = View<int* [7]>("millsim::mesh_topology", triangle_total);
   walls.area = View<Real*>("millsim::mesh_area", triangle_total);
   walls.wear_depth = View<Real*>("millsim::wear_depth", triangle_total);
@@ -83,6 +83,8 @@ MeshWalls upload_mesh_walls(const std::vector<MeshPartInput>& parts, Real reach,
         topology(t, 4 + k) = vertex[k];
       }
       area(t) = 0.5 * doubled_area;
+      const Eigen::Vector3d normal = (b - a).cross(c - a) / doubled_area;
+      for (int d = 0; d < 3; ++d) corners(t, 9 + d) = normal[d];
       ++t;
     }
 

@@ -1,0 +1,232 @@
+#!/usr/bin/env python3
+"""Plots of one or more millsim run directories, as PNG files (run through scripts/plot).
+
+Usage: scripts/plot RUN_DIR [RUN_DIR...] [--out DIR]
+
+Writes into DIR (default: plots/ in the current directory):
+  power.png          drive power against time, one curve per run, with the
+                     steady-window mean of each
+  spectrum.png       collision energy spectra (collisions per second per bin)
+  wear_parts.png     Archard wear volume per part, runs side by side
+  wear_casing.png    wear depth of the casing unrolled (angle × height),
+                     last frame of the first run with a mill
+  wear_discs.png     wear depth of the discs against radius (top faces)
+  bead_speed.png     bead speed against distance from the axis, for the beads
+                     at the heights of the discs, last frame of each run
+A plot whose data no run has (e.g. power without a mill) is skipped with a
+note. Needs python3 with numpy, matplotlib and h5py (Debian packages).
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+
+try:
+    import numpy as np
+    import h5py
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+except ImportError as missing:  # a clear message instead of a trace
+    sys.exit(f"plot: {missing}; install python3-numpy, python3-matplotlib and python3-h5py")
+
+
+def read_csv(path):
+    """Columns by name (the unit in brackets dropped) as float arrays."""
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    names = [h.split(" [")[0] for h in rows[0]]
+    data = np.array([[float(x) for x in r] for r in rows[1:] if r], dtype=float).reshape(-1, len(names))
+    return {n: data[:, k] for k, n in enumerate(names)}
+
+
+def label(run):
+    return os.path.basename(os.path.normpath(run))
+
+
+def last_frame(run):
+    """The last frame file of a run, opened (h5py.File), or None."""
+    frames = os.path.join(run, "frames")
+    if not os.path.isdir(frames):
+        return None
+    names = sorted(n for n in os.listdir(frames) if n.startswith("frame_") and n.endswith(".h5"))
+    return h5py.File(os.path.join(frames, names[-1]), "r") if names else None
+
+
+def plot_power(runs, out):
+    fig, ax = plt.subplots(figsize=(7, 4))
+    drawn = False
+    for run in runs:
+        ts = read_csv(os.path.join(run, "timeseries.csv"))
+        if "power" not in ts or not np.any(ts["power"]):
+            continue
+        summary = json.load(open(os.path.join(run, "summary.json")))
+        line, = ax.plot(ts["time"], ts["power"], label=label(run))
+        if "power_W_mean" in summary:
+            start, end = summary["power_window_s"]
+            ax.hlines(summary["power_W_mean"], start, end, colors=line.get_color(), linestyles="--")
+        drawn = True
+    if not drawn:
+        return "no run has a turning part"
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("drive power [W] (mean per output interval)")
+    ax.set_title("Power draw (dashed: mean over the steady window)")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "power.png"), dpi=120)
+    return None
+
+
+def plot_spectrum(runs, out):
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for run in runs:
+        sp = read_csv(os.path.join(run, "spectrum.csv"))
+        centre = np.sqrt(sp["energy_lower"] * sp["energy_upper"])
+        keep = sp["collisions_per_second"] > 0
+        ax.loglog(centre[keep], sp["collisions_per_second"][keep], marker=".", label=label(run))
+    ax.set_xlabel("normal collision energy ½·m*·v_n² [J]")
+    ax.set_ylabel("collisions per second per bin")
+    ax.set_title("Bead–bead contact energy spectrum")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "spectrum.png"), dpi=120)
+
+
+def plot_wear_parts(runs, out):
+    wear = {}
+    for run in runs:
+        summary = json.load(open(os.path.join(run, "summary.json")))
+        if "wear" in summary:
+            wear[label(run)] = summary["wear"]
+    if not wear:
+        return "no run has mesh parts"
+    parts = list(next(iter(wear.values())).keys())
+    fig, ax = plt.subplots(figsize=(max(6, len(parts) * 0.8), 4))
+    width = 0.8 / len(wear)
+    for k, (name, by_part) in enumerate(wear.items()):
+        values = [by_part.get(p, {}).get("wear_volume_m3", 0) * 1e9 for p in parts]
+        ax.bar(np.arange(len(parts)) + k * width, values, width, label=name)
+    ax.set_xticks(np.arange(len(parts)) + 0.4 - width / 2)
+    ax.set_xticklabels(parts, rotation=45, ha="right")
+    ax.set_ylabel("Archard wear volume [mm³]")
+    ax.set_title("Wear per part")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "wear_parts.png"), dpi=120)
+    return None
+
+
+def triangle_data(mesh):
+    v = mesh["vertices"][()]
+    t = mesh["triangles"][()]
+    centre = v[t].mean(axis=1)
+    return v, t, centre, mesh["wear_depth"][()]
+
+
+def plot_wear_maps(runs, out):
+    for run in runs:
+        frame = last_frame(run)
+        if frame is None or "meshes" not in frame or "casing" not in frame["meshes"]:
+            continue
+        meshes = frame["meshes"]
+        v, t, centre, depth = triangle_data(meshes["casing"])
+        rho = np.hypot(centre[:, 0], centre[:, 1])
+        wall = rho > 0.98 * rho.max()  # the cylinder, not the floor and lid
+        # Unrolled: each wall triangle drawn in (angle, height); the ones
+        # across the ±180° seam are moved to one side.
+        angle = np.degrees(np.arctan2(v[:, 1], v[:, 0]))
+        corners = angle[t[wall]]
+        corners = np.where(corners.max(axis=1, keepdims=True) - corners > 180, corners + 360, corners)
+        polygons = np.stack([corners, v[t[wall]][:, :, 2]], axis=-1)
+        fig, ax = plt.subplots(figsize=(7, 5))
+        from matplotlib.collections import PolyCollection
+        sc = PolyCollection(polygons, array=depth[wall] * 1e9, cmap="inferno", edgecolors="none")
+        ax.add_collection(sc)
+        ax.set_xlim(polygons[:, :, 0].min(), polygons[:, :, 0].max())
+        ax.set_ylim(v[:, 2].min(), v[:, 2].max())
+        fig.colorbar(sc, label="wear depth [nm]")
+        ax.set_xlabel("angle [°]")
+        ax.set_ylabel("height [m]")
+        ax.set_title(f"Casing wall unrolled, {label(run)}, t = {frame.attrs['time']:.3g} s")
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, "wear_casing.png"), dpi=120)
+
+        fig, ax = plt.subplots(figsize=(7, 4))
+        for name in sorted((n for n in meshes if n.startswith("disc_")), key=lambda n: int(n.split("_")[1])):
+            v, t, centre, depth = triangle_data(meshes[name])
+            normal = np.cross(v[t[:, 1]] - v[t[:, 0]], v[t[:, 2]] - v[t[:, 0]])
+            top = normal[:, 2] > 0.9 * np.linalg.norm(normal, axis=1)
+            rho = np.hypot(centre[top, 0], centre[top, 1])
+            edges = np.linspace(rho.min(), rho.max(), 12)
+            which = np.clip(np.digitize(rho, edges) - 1, 0, len(edges) - 2)
+            mean = [depth[top][which == k].mean() * 1e9 if np.any(which == k) else np.nan for k in range(len(edges) - 1)]
+            ax.plot(0.5 * (edges[1:] + edges[:-1]), mean, marker="o", label=name)
+        ax.set_xlabel("distance from the axis [m]")
+        ax.set_ylabel("mean wear depth, top face [nm]")
+        ax.set_title(f"Disc wear against radius, {label(run)}")
+        ax.legend()
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, "wear_discs.png"), dpi=120)
+        return None
+    return "no run has a mill casing in its frames"
+
+
+def plot_bead_speed(runs, out):
+    fig, ax = plt.subplots(figsize=(7, 4))
+    drawn = False
+    for run in runs:
+        frame = last_frame(run)
+        if frame is None or "meshes" not in frame:
+            continue
+        discs = [frame["meshes"][n]["vertices"][()] for n in frame["meshes"] if n.startswith("disc_")]
+        if not discs:
+            continue
+        x = frame["particles"]["position"][()]
+        v = frame["particles"]["velocity"][()]
+        at_disc = np.zeros(len(x), dtype=bool)
+        for d in discs:
+            at_disc |= (x[:, 2] >= d[:, 2].min()) & (x[:, 2] <= d[:, 2].max())
+        if not np.any(at_disc):
+            continue
+        rho = np.hypot(x[at_disc, 0], x[at_disc, 1])
+        speed = np.linalg.norm(v[at_disc], axis=1)
+        edges = np.linspace(rho.min(), rho.max(), 16)
+        which = np.clip(np.digitize(rho, edges) - 1, 0, len(edges) - 2)
+        mean = [speed[which == k].mean() if np.any(which == k) else np.nan for k in range(len(edges) - 1)]
+        ax.plot(0.5 * (edges[1:] + edges[:-1]), mean, marker="o", label=f"{label(run)} ({at_disc.sum()} beads)")
+        drawn = True
+    if not drawn:
+        return "no run has beads at disc height"
+    ax.set_xlabel("distance from the axis [m]")
+    ax.set_ylabel("mean bead speed [m/s]")
+    ax.set_title("Bead speed at disc height (last frame)")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "bead_speed.png"), dpi=120)
+    return None
+
+
+def main():
+    parser = argparse.ArgumentParser(description="Plot millsim run directories as PNG files.")
+    parser.add_argument("runs", nargs="+", metavar="RUN_DIR")
+    parser.add_argument("--out", default="plots", help="folder for the PNG files (default: plots)")
+    args = parser.parse_args()
+    for run in args.runs:
+        for needed in ("summary.json", "timeseries.csv", "spectrum.csv"):
+            if not os.path.isfile(os.path.join(run, needed)):
+                print(f"plot: {run}: no {needed} (not a millsim run directory?)", file=sys.stderr)
+                sys.exit(2)
+    os.makedirs(args.out, exist_ok=True)
+    for name, make in (("power", plot_power), ("spectrum", plot_spectrum), ("wear per part", plot_wear_parts),
+                       ("wear maps", plot_wear_maps), ("bead speed", plot_bead_speed)):
+        skipped = make(args.runs, args.out)
+        plt.close("all")
+        if skipped:
+            print(f"plot: {name} skipped: {skipped}", file=sys.stderr)
+    print(os.path.abspath(args.out))
+
+
+if __name__ == "__main__":
+    main()
