@@ -4,6 +4,7 @@ add_library(millsim_kernels STATIC
   contact_search.cpp
   mesh_contact.cpp
   motion_integration.cpp
+  particle_growth.cpp
   state_diagnostics.cpp
 )
 target_include_directories(millsim_kernels PUBLIC ${PROJECT_SOURCE_DIR})

@@ -148,11 +148,13 @@ ContactSearch::ContactSearch(const CellGrid& grid, Real skin, std::size_t partic
   Kokkos::deep_copy(scratch_, Real(1e300));
 }
 
-bool ContactSearch::needs_rebuild(const ParticleState& state) const
+bool ContactSearch::needs_rebuild(const ParticleState& state, Real growth) const
 {
+  const Real allowed = 0.5 * skin_ - growth;
+  if (!(allowed > 0)) return true;
   const auto x = state.position;
   const auto x0 = scratch_;  // the positions at the last build
-  const Real limit = 0.25 * skin_ * skin_;  // (skin/2)²
+  const Real limit = allowed * allowed;
   int moved = 0;
   Kokkos::parallel_reduce(
       "millsim::displacement_check", range(state.size()),

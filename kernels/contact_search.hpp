@@ -107,8 +107,11 @@ class ContactSearch {
 public:
   ContactSearch(const CellGrid& grid, Real skin, std::size_t particle_count);
 
-  // True when some particle moved more than skin/2 since the last build.
-  bool needs_rebuild(const ParticleState& state) const;
+  // True when some particle moved more than skin/2 − growth since the last
+  // build, where `growth` (m) is how much the largest radius has grown since
+  // then (particles growing after insertion use up the skin too: a pair's
+  // gap closes by both displacements and both growths).
+  bool needs_rebuild(const ParticleState& state, Real growth = 0) const;
 
   // Sorts the particles by cell (permuting every field of `state`), rebuilds
   // the neighbour list and carries the spring history over. The list's

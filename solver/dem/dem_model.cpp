@@ -1,5 +1,7 @@
 #include "dem_model.hpp"
 
+#include "kernels/particle_growth.hpp"
+
 #include "solver/coupling/dem_tables.hpp"
 #include "solver/coupling/particle_transfer.hpp"
 #include "solver/errors.hpp"
@@ -32,6 +34,8 @@ DemModel::DemModel(const scene::Scene& scene, ParticleState& state, const MeshPa
       pairs_(coupling::upload_material_pairs(scene)),
       walls_device_(coupling::upload_walls(scene)),
       max_overlap_ratio_(scene.contact.max_overlap_ratio),
+      stiffness_with_radius_(!scene.contact.normal_stiffness),
+      largest_radius_(0.5 * scene.particles->largest_diameter() * scene.particles->initial_size_ratio),
       domain_(*scene.domain)
 {
   if (walls_device_.extent(0) > 0) wall_contacts_ = WallContacts(state.size(), walls_device_.extent(0));
@@ -60,7 +64,8 @@ DemModel::DemModel(const scene::Scene& scene, ParticleState& state, const MeshPa
 
 void DemModel::update_contact_search(ParticleState& state, long long step, double time)
 {
-  if (!search_.needs_rebuild(state)) return;
+  if (!search_.needs_rebuild(state, growth_since_rebuild_)) return;
+  growth_since_rebuild_ = 0;
   const int outside = search_.rebuild(state);
   if (walls_device_.extent(0) > 0) wall_contacts_.update(state, walls_device_, search_.skin(), search_.permutation());
   if (!rotations_.empty()) mesh_contacts_.reorder(search_.permutation());
@@ -90,6 +95,13 @@ void DemModel::compute_forces(ParticleState& state, Real dt, long long step, dou
     throw SimulationError(step, time, "particle " + std::to_string(coupling::particle_id_at(state, worst->worst_particle)),
                           "overlap of " + percent(worst->max_overlap_ratio) + " of the radius exceeds contact.max_overlap_ratio (" +
                               percent(max_overlap_ratio_) + "): the contact is too soft for the impact, or the time step too large");
+}
+
+void DemModel::grow(ParticleState& state, Real factor)
+{
+  scale_particle_size(state, factor, stiffness_with_radius_);
+  growth_since_rebuild_ += (factor - 1) * largest_radius_;
+  largest_radius_ *= factor;
 }
 
 std::vector<double> DemModel::drive_torques() const

@@ -24,6 +24,10 @@ public:
   // has left the domain.
   void update_contact_search(ParticleState& state, long long step, double time);
 
+  // Grows every particle by `factor` (particles.initial_size_ratio); the
+  // growth counts against the neighbour skin until the next rebuild.
+  void grow(ParticleState& state, Real factor);
+
   // Forces and torques at the current positions from particle, wall and mesh
   // contacts, with the mesh parts at their angles at `time`. Throws
   // SimulationError for an overlap above contact.max_overlap_ratio.
@@ -55,6 +59,9 @@ private:
   std::vector<double> angular_velocity_;  // rad/s, of each part at the last evaluation
   CollisionSpectrum spectrum_;
   Real max_overlap_ratio_;
+  bool stiffness_with_radius_;
+  Real largest_radius_;            // m, now
+  Real growth_since_rebuild_ = 0;  // m, of the largest radius
   scene::Box domain_;
   ContactSummary particles_, walls_;
 };

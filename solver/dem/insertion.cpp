@@ -159,7 +159,8 @@ Insertion insert_particles(const scene::Scene& s, const MeshClearance* meshes)
     }
   }
 
-  const double site_radius = 0.5 * block.largest_diameter();
+  const double shrink = block.initial_size_ratio;  // the spheres grow to full size after insertion
+  const double site_radius = 0.5 * block.largest_diameter() * shrink;
   std::vector<Vector3> sites = lattice_sites(s, site_radius, meshes);
   if (diameters.size() > sites.size()) {
     const std::string key = block.count ? "particles.count" : "particles.mass";
@@ -175,7 +176,7 @@ Insertion insert_particles(const scene::Scene& s, const MeshClearance* meshes)
   Insertion result;
   auto& p = result.particles;
   for (std::size_t i = 0; i < diameters.size(); ++i) {
-    const double r = 0.5 * diameters[i];
+    const double r = 0.5 * diameters[i] * shrink;
     p.position.push_back(sites[i]);
     Vector3 v = block.initial_velocity;
     if (block.velocity_spread > 0)

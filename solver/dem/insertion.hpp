@@ -12,7 +12,7 @@ namespace millsim::dem {
 
 struct InsertionReport {
   std::size_t count = 0;
-  double mass = 0;              // kg
+  double mass = 0;              // kg, at full size
   double solid_volume = 0;      // m³
   double region_volume = 0;     // m³
   double packing_fraction = 0;  // solid volume / region volume

@@ -160,6 +160,9 @@ private:
       kick_and_drift(world_.particles, scene_.gravity, dt_);
     }
     if (dem_) {
+      const auto& block = *scene_.particles;
+      if (block.initial_size_ratio < 1 && (step - 1) * dt_ < block.growth_time)
+        dem_->grow(world_.particles, block.size_ratio(step * dt_) / block.size_ratio((step - 1) * dt_));
       {
         auto timer = timers_.measure("contact search");
         dem_->update_contact_search(world_.particles, step, step * dt_);

@@ -300,6 +300,10 @@ private:
     }
     block.initial_velocity = r.vector3("particles.initial_velocity");
     block.velocity_spread = r.real("particles.velocity_spread");
+    block.initial_size_ratio = r.real("particles.initial_size_ratio");
+    block.growth_time = r.real("particles.growth_time");
+    if (block.initial_size_ratio < 1 && !(block.growth_time > 0))
+      fail("particles.growth_time", "expected a positive time when particles.initial_size_ratio is below 1");
 
     Region& region = block.region;
     region.cylinder = r.text("particles.region.shape") == "cylinder";
@@ -435,6 +439,12 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
 }  // namespace millsim::scene
 
 namespace millsim::scene {
+
+double ParticleBlock::size_ratio(double t) const
+{
+  if (initial_size_ratio >= 1 || t >= growth_time) return 1;
+  return initial_size_ratio + (1 - initial_size_ratio) * t / growth_time;
+}
 
 double PartRotation::angular_velocity(double t) const
 {

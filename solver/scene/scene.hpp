@@ -128,6 +128,11 @@ struct ParticleBlock {
   std::optional<double> mass;  // kg
   Vector3 initial_velocity;    // m/s
   double velocity_spread;      // m/s, half-width of the uniform random components
+  double initial_size_ratio;   // diameters at t = 0 over the drawn ones
+  double growth_time;          // s, to full size
+  // Diameter ratio to full size at time t: initial_size_ratio, growing
+  // linearly to 1 at growth_time.
+  double size_ratio(double t) const;
   Region region;
   std::vector<SizeComponent> sizes;
   double smallest_diameter() const;

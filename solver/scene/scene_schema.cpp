@@ -235,6 +235,11 @@ const std::vector<KeySpec>& scene_keys()
       optional_integer("particles.count", "-", closed(1, 1e8), "Number of spheres. Give this or mass."),
       optional_real("particles.mass", "kg", positive(), "Total mass of the spheres (paper: 8.93 kg water case). Give this or count."),
       vector3("particles.initial_velocity", "m/s", {0, 0, 0}, "Velocity every sphere starts with."),
+      real("particles.initial_size_ratio", "-", 1.0, {0.5, 1, true, true},
+           "Diameters at insertion as a fraction of the drawn ones, growing linearly to full size over "
+           "growth_time: inserts a charge denser than the insertion lattice allows (the paper's 8.93 kg in the "
+           "HIG5 needs 0.95). Masses, inertias and stiffnesses follow the diameter."),
+      real("particles.growth_time", "s", 0.0, non_negative(), "Duration of the growth to full size (needed when initial_size_ratio < 1)."),
       real("particles.velocity_spread", "m/s", 0.0, non_negative(),
            "Random velocity added to each sphere: every component uniform in [−spread, spread] (seeded), e.g. to start "
            "an agitated bed."),
