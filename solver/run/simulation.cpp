@@ -170,8 +170,12 @@ private:
       auto timer = timers_.measure("contact forces");
       dem_->compute_forces(world_.particles, dt_, step, step * dt_);
       if (!world_.meshes.parts.empty()) {
+        // The torque on the agitator, not on the casing (which the media turn
+        // the other way).
         double torque = 0;
-        for (double t : dem_->drive_torques()) torque += t;
+        const std::vector<double> torques = dem_->drive_torques();
+        for (std::size_t p = 0; p < torques.size(); ++p)
+          if (world_.meshes.parts[p].rotation.turns()) torque += torques[p];
         power_->add(step * dt_, torque, dem_->drive_power());
       }
     } else {

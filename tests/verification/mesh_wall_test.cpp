@@ -93,6 +93,8 @@ TEST_P(FloorImpact, EqualsTheClosedFormOnFacesEdgesAndVertices)
   // The tolerances: 0.5% on e, 1% on t_c. The contact time is
   // counted in whole steps (1/2000 of t_c); a feature counted twice would
   // double the stiffness and shorten t_c by 29%.
+  RecordProperty("restitution_relative_error", std::to_string((m.restitution - e) / e));
+  RecordProperty("contact_time_relative_error", std::to_string((m.contact_time - t_c) / t_c));
   EXPECT_NEAR(m.restitution, e, 0.005 * e) << target.where;
   EXPECT_NEAR(m.contact_time, t_c, 0.01 * t_c) << target.where;
 }
@@ -110,6 +112,9 @@ TEST(MeshWall, ConvexEdgeAndCornerOfACubeGiveOneContactOfTheLinearLaw)
   const MeshImpact edge = mesh_impact(cube, {0.005, 0.001, 0.005}, {s2, 0, s2}, e);
   const MeshImpact corner = mesh_impact(cube, {0.005, 0.005, 0.005}, {s3, s3, s3}, e);
   const double t_c = closed_form_contact_time(e);
+  RecordProperty("errors_edge_corner", std::to_string((edge.restitution - e) / e) + " " + std::to_string((edge.contact_time - t_c) / t_c) +
+                                           " " + std::to_string((corner.restitution - e) / e) + " " +
+                                           std::to_string((corner.contact_time - t_c) / t_c));
   EXPECT_NEAR(edge.restitution, e, 0.005 * e);  // tolerances as above
   EXPECT_NEAR(edge.contact_time, t_c, 0.01 * t_c);
   EXPECT_NEAR(corner.restitution, e, 0.005 * e);
@@ -193,8 +198,10 @@ TEST(MeshWall, BeadHeldOnARotatingDiscGivesCoulombTorqueAndArchardWear)
   // contact time: 1e-10 after the settling), the sliding is steady, and the
   // friction is at its Coulomb limit every step; what remains is the
   // contact point's radius ρ to within the overlap (2.5e-7 relative).
-  EXPECT_NEAR(torque_sum / steps, -mu * F_n * rho, 0.005 * mu * F_n * rho);
   const double expected_wear = k_over_h * F_n * omega * rho * duration;
+  RecordProperty("torque_and_wear_relative_errors", std::to_string((torque_sum / steps + mu * F_n * rho) / (mu * F_n * rho)) + " " +
+                                                        std::to_string((wear_volume() - wear_before - expected_wear) / expected_wear));
+  EXPECT_NEAR(torque_sum / steps, -mu * F_n * rho, 0.005 * mu * F_n * rho);
   EXPECT_NEAR(wear_volume() - wear_before, expected_wear, 0.005 * expected_wear);
   EXPECT_NEAR(h.positions()[0].x, rho, 1e-9);  // held in place
 }
