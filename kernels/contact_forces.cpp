@@ -100,7 +100,7 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
                 }
               }
               slot.set_touching(true);
-              acc.record(overlap / (r_i < r_j ? r_i : r_j), i);
+              acc.record(overlap / (r_i < r_j ? r_i : r_j), i, r.absorbed_power * dt);
             }
             add_to_row(force, i, f);
             add_to_row(torque, i, t);
@@ -109,7 +109,7 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
         Kokkos::Sum<ContactSums>(sums));
     ContactSums::accumulate(total, sums);
   }
-  return {total.max_ratio, total.worst, total.touching, 0};
+  return {total.max_ratio, total.worst, total.touching, 0, total.work};
 }
 
 WallContacts::WallContacts(std::size_t particle_count, std::size_t wall_count)
@@ -220,13 +220,13 @@ ContactSummary wall_contact_forces(const ParticleState& state, WallContacts& con
           h = WallContact{{static_cast<float>(xi.x), static_cast<float>(xi.y), static_cast<float>(xi.z)}, 1};
           f = f + r.force;
           t = t + r.torque_i;
-          acc.record(overlap / r_i, i);
+          acc.record(overlap / r_i, i, r.absorbed_power * dt);
         }
         add_to_row(force, i, f);
         add_to_row(torque, i, t);
       },
       Kokkos::Sum<ContactSums>(sums));
-  return {sums.max_ratio, sums.worst, 0, sums.touching};
+  return {sums.max_ratio, sums.worst, 0, sums.touching, sums.work};
 }
 
 }  // namespace millsim

@@ -49,6 +49,7 @@ struct ContactSummary {
   int worst_particle = -1;     // index of a particle in that contact
   long long touching_pairs = 0;  // particle–particle pairs in contact
   long long wall_contacts = 0;
+  Real absorbed_work = 0;      // J, put into these contacts this step (ContactResult::absorbed_power·Δt)
 };
 
 // Sets force and torque of every particle to the sum over its neighbour-list

@@ -12,11 +12,14 @@ struct ContactSums {
   Real max_ratio;
   int worst;
   long long touching;
-  KOKKOS_INLINE_FUNCTION ContactSums() : max_ratio(0), worst(-1), touching(0) {}
-  // One contact with overlap ratio δ/r_min in which `particle` takes part.
-  KOKKOS_INLINE_FUNCTION void record(Real ratio, int particle)
+  Real work;  // J, absorbed by the contacts this step
+  KOKKOS_INLINE_FUNCTION ContactSums() : max_ratio(0), worst(-1), touching(0), work(0) {}
+  // One contact with overlap ratio δ/r_min in which `particle` takes part,
+  // absorbing `absorbed` J this step.
+  KOKKOS_INLINE_FUNCTION void record(Real ratio, int particle, Real absorbed)
   {
     touching += 1;
+    work += absorbed;
     if (ratio > max_ratio) {
       max_ratio = ratio;
       worst = particle;
@@ -30,6 +33,7 @@ struct ContactSums {
       into.worst = from.worst;
     }
     into.touching += from.touching;
+    into.work += from.work;
   }
   KOKKOS_INLINE_FUNCTION ContactSums& operator+=(const ContactSums& o)
   {

@@ -244,8 +244,9 @@ MeshContactSummary mesh_contact_forces(const ParticleState& state, MeshWalls& wa
           g.inertia_j = 0;
           const Real s_w = part.stiffness_per_radius * r_i + part.stiffness_constant;
           const Real k_n = s_i * s_w / (s_i + s_w);
+          // The part's spin enters the rolling resistance (relative rotation ω_i − Ω).
           const ContactResult r = linear_contact(law_parameters(pairs(material(i), part.material), k_n), g, v_i, w_i, wall_velocity,
-                                                 Vec3{0, 0, 0}, dt, spring);
+                                                 m.angular_velocity * m.axis, dt, spring);
           if (kept < mesh_contacts_per_particle)
             after[kept++] = MeshContact{{static_cast<float>(spring.x), static_cast<float>(spring.y), static_cast<float>(spring.z)}, key};
           f = f + r.force;
@@ -257,7 +258,7 @@ MeshContactSummary mesh_contact_forces(const ParticleState& state, MeshWalls& wa
           if (wear_coefficient > 0 && r.normal_force > 0)
             Kokkos::atomic_add(&wear(contact.triangle),
                                wear_coefficient * r.normal_force * norm(r.tangential_velocity) * dt / area(contact.triangle));
-          acc.contacts.record(g.overlap / r_i, i);
+          acc.contacts.record(g.overlap / r_i, i, r.absorbed_power * dt);
         }
         for (int k = 0; k < mesh_contacts_per_particle; ++k) history(i, k) = after[k];
         add_to_row(force, i, f);
@@ -266,7 +267,7 @@ MeshContactSummary mesh_contact_forces(const ParticleState& state, MeshWalls& wa
       Kokkos::Sum<MeshSums>(sums));
 
   MeshContactSummary summary;
-  summary.contacts = {sums.contacts.max_ratio, sums.contacts.worst, 0, sums.contacts.touching};
+  summary.contacts = {sums.contacts.max_ratio, sums.contacts.worst, 0, sums.contacts.touching, sums.contacts.work};
   for (int p = 0; p < max_mesh_parts; ++p) summary.torque[p] = sums.torque[p];
   return summary;
 }

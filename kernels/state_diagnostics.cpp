@@ -78,6 +78,25 @@ ParticleTotals particle_totals(const ParticleState& state, const Vector3& gravit
   return totals;
 }
 
+Real half_step_power_correction(const ParticleState& state, const Vector3& gravity)
+{
+  const auto f = state.force;
+  const auto t = state.torque;
+  const auto m = state.mass;
+  const auto inertia = state.inertia;
+  const Real gx = gravity[0], gy = gravity[1], gz = gravity[2];
+  Real sum = 0;
+  Kokkos::parallel_reduce(
+      "millsim::half_step_power_correction", range(state.size()),
+      KOKKOS_LAMBDA(const int i, Real& acc) {
+        const Real fx = f(i, 0), fy = f(i, 1), fz = f(i, 2);
+        acc += (fx * fx + fy * fy + fz * fz) / m(i) + fx * gx + fy * gy + fz * gz +
+               (t(i, 0) * t(i, 0) + t(i, 1) * t(i, 1) + t(i, 2) * t(i, 2)) / inertia(i);
+      },
+      sum);
+  return sum;
+}
+
 int first_non_finite_particle(const ParticleState& state)
 {
   const auto position = state.position;

@@ -44,6 +44,10 @@ struct ContactResult {
   Real normal_force;       // signed magnitude k·δ + c·δ̇, N (negative: attractive)
   Real normal_velocity;    // v_c·n, m/s (negative while approaching)
   Vec3 tangential_velocity;  // sliding velocity of i's surface over the partner's, m/s (Archard wear)
+  // Power the two bodies put into the contact, −(F·v_c + M_roll·ω_rel), W:
+  // what the dashpots and friction dissipate plus the rate of change of the
+  // springs' stored energy (the energy balance of a run).
+  Real absorbed_power;
   bool sliding;            // the Coulomb limit was reached
 };
 
@@ -113,6 +117,7 @@ KOKKOS_FORCEINLINE_FUNCTION ContactResult linear_contact(const ContactParameters
   r.normal_force = f_n;
   r.normal_velocity = v_n;
   r.tangential_velocity = v_t;
+  r.absorbed_power = -(f_n * v_n + dot(f_t, v_t) + dot(rolling, w_rel));
   r.sliding = sliding;
   return r;
 }

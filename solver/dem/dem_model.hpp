@@ -42,6 +42,9 @@ public:
   // power it delivers, Σ T·ω, W.
   std::vector<double> drive_torques() const;
   double drive_power() const;
+  // Work put into every contact at the last force evaluation, J
+  // (ContactSummary::absorbed_work of particles, walls and meshes).
+  double absorbed_work() const { return particles_.absorbed_work + walls_.absorbed_work + meshes_.contacts.absorbed_work; }
   std::vector<double> wear_depth() const;  // m, per triangle, parts in order
   long long rebuild_count() const { return search_.rebuild_count(); }
   std::vector<long long> collision_counts() const;

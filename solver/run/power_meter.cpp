@@ -4,12 +4,15 @@
 
 namespace millsim::run {
 
-void PowerMeter::add(double t, double torque, double power)
+void PowerMeter::add(double t, double dt, double torque, double power, double absorbed)
 {
   interval_torque_ += torque;
   interval_power_ += power;
   ++interval_count_;
-  if (t < window_start_) return;
+  // The window's first step only opens it (its energy is the start value).
+  if (t - dt < window_start_) return;
+  drive_work_ += power * dt;
+  absorbed_work_ += absorbed;
   ++window_count_;
   const double n = static_cast<double>(window_count_);
   const double delta = power - power_mean_;

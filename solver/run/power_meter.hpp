@@ -1,7 +1,9 @@
 #pragma once
 // Drive torque and power of the turning parts, sampled every step: means over
-// each output interval (for timeseries.csv) and the mean and standard
-// deviation over the steady window (for summary.json).
+// each output interval (for timeseries.csv), the mean and standard deviation
+// over the steady window (for summary.json), and the window's energy
+// balance: the drive's work against the work absorbed by the contacts plus
+// the change of the media's kinetic and potential energy.
 
 #include <cstddef>
 
@@ -11,9 +13,20 @@ class PowerMeter {
 public:
   explicit PowerMeter(double window_start) : window_start_(window_start) {}
 
-  // One step at time t: the drive torque (N·m, summed over the parts) and
-  // power (W).
-  void add(double t, double torque, double power);
+  // One step of length dt ending at time t: the drive torque (N·m, summed
+  // over the turning parts), its power (W) and the work the contacts absorbed
+  // in the step (J).
+  void add(double t, double dt, double torque, double power, double absorbed);
+
+  // The media's energy (kinetic + rotational + potential, J) when the window
+  // opens and when it closes.
+  bool window_open(double t) const { return t >= window_start_; }
+  void set_energy_at_start(double e) { energy_start_ = e; }
+  struct Balance {
+    double drive_work, absorbed_work, energy_change;
+    double relative_error() const { return drive_work != 0 ? (absorbed_work + energy_change - drive_work) / drive_work : 0.0; }
+  };
+  Balance balance(double energy_at_end) const { return {drive_work_, absorbed_work_, energy_at_end - energy_start_}; }
 
   // Means since the previous call (0 when no step was added), then restart.
   struct Interval {
@@ -32,6 +45,7 @@ private:
   std::size_t interval_count_ = 0;
   std::size_t window_count_ = 0;
   double power_mean_ = 0, power_m2_ = 0, torque_mean_ = 0;  // Welford
+  double drive_work_ = 0, absorbed_work_ = 0, energy_start_ = 0;
 };
 
 }  // namespace millsim::run

@@ -176,13 +176,30 @@ private:
         const std::vector<double> torques = dem_->drive_torques();
         for (std::size_t p = 0; p < torques.size(); ++p)
           if (world_.meshes.parts[p].rotation.turns()) torque += torques[p];
-        power_->add(step * dt_, torque, dem_->drive_power());
+        // Work into the contacts at the full-step velocities (see
+        // half_step_power_correction), only needed inside the window.
+        double absorbed = dem_->absorbed_work();
+        if (power_->window_open((step - 1) * dt_))
+          absorbed -= 0.5 * dt_ * dt_ * half_step_power_correction(world_.particles, scene_.gravity);
+        power_->add(step * dt_, dt_, torque, dem_->drive_power(), absorbed);
       }
     } else {
       clear_forces(world_.particles);
     }
-    auto timer = timers_.measure("integrate");
-    half_kick(world_.particles, scene_.gravity, dt_);
+    {
+      auto timer = timers_.measure("integrate");
+      half_kick(world_.particles, scene_.gravity, dt_);
+    }
+    if (power_ && power_->window_open(step * dt_) && !power_->window_open((step - 1) * dt_)) {
+      auto timer = timers_.measure("diagnostics");
+      power_->set_energy_at_start(media_energy());
+    }
+  }
+
+  double media_energy() const
+  {
+    const ParticleTotals e = particle_totals(world_.particles, scene_.gravity);
+    return e.translational_kinetic_energy + e.rotational_kinetic_energy + e.potential_energy;
   }
 
   void check_state(long long step)
@@ -257,7 +274,7 @@ private:
   }
 
   // Power statistics and wear per part, for summary.json.
-  void add_mill_summary(nlohmann::ordered_json& s) const
+  void add_mill_summary(nlohmann::ordered_json& s, const std::string& status) const
   {
     if (world_.meshes.parts.empty() || !dem_ || !power_) return;
     s["power_window_s"] = {scene_.power_window_start, scene_.end_time};
@@ -265,6 +282,16 @@ private:
     s["power_W_mean"] = power_->window_power_mean();
     s["power_W_std"] = power_->window_power_std();
     s["torque_Nm_mean"] = power_->window_torque_mean();
+    if (status == "completed") {
+      // Drive work = work absorbed by the contacts (dissipated, plus the
+      // change of the energy stored in the springs) + change of the media's
+      // kinetic and potential energy.
+      const PowerMeter::Balance b = power_->balance(media_energy());
+      s["energy_balance"] = {{"drive_work_J", b.drive_work},
+                             {"contact_work_J", b.absorbed_work},
+                             {"media_energy_change_J", b.energy_change},
+                             {"relative_error", b.relative_error()}};
+    }
     const std::vector<double> wear = dem_->wear_depth();
     nlohmann::ordered_json parts = nlohmann::ordered_json::object();
     std::size_t t = 0;
@@ -310,7 +337,7 @@ private:
       s["collisions"] = total_collisions_;
       s["particle_steps_per_second"] = wall_time() > 0 ? world_.particles.size() * static_cast<double>(s["steps"].get<long long>()) / wall_time() : 0.0;
     }
-    add_mill_summary(s);
+    add_mill_summary(s, status);
     nlohmann::ordered_json phases = nlohmann::ordered_json::object();
     for (const auto& [name, seconds] : timers_.phases()) phases[name] = seconds;
     s["phase_times_s"] = phases;

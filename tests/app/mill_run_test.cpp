@@ -1,0 +1,67 @@
+// A small stirred mill end to end (tests/scenes/small_mill.toml): the energy
+// balance of the window (drive work = work absorbed by the contacts + change
+// of the media's kinetic and potential energy), power = torque × ω at
+// constant speed, wear on the parts the beads rub, the parts in the frames;
+// and bad mill input refused with exit 2 before any work.
+
+#include "process.hpp"
+#include "solver/io/hdf5_file.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+
+namespace millsim::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path small_mill() { return fs::path(MILLSIM_SOURCE_DIR) / "tests" / "scenes" / "small_mill.toml"; }
+
+TEST(MillRun, EnergyBalanceTorquePowerAndWear)
+{
+  const auto dir = scratch_directory("mill") / "run";
+  ASSERT_EQ(run_millsim({"run", small_mill().string(), "--out", dir.string(), "--quiet"}).exit_code, 0);
+  const auto summary = nlohmann::json::parse(slurp(dir / "summary.json"));
+  const auto& balance = summary.at("energy_balance");
+  // The 2%. Velocity Verlet's work–energy error is second order in
+  // the step: measured −0.03% here at c_t = 0.2 and −0.005% at c_t = 0.1.
+  EXPECT_NEAR(balance.at("relative_error").get<double>(), 0.0, 0.02);
+  EXPECT_GT(balance.at("drive_work_J").get<double>(), 0.0);
+  EXPECT_GT(balance.at("contact_work_J").get<double>(), 0.0);  // contacts dissipate
+  // The window lies after the ramp: ω = 600 rpm every step, so the mean power
+  // is the mean torque times ω up to round-off.
+  const double omega = 600 * 2 * M_PI / 60;
+  EXPECT_NEAR(summary.at("power_W_mean").get<double>(), omega * summary.at("torque_Nm_mean").get<double>(),
+              1e-9 * summary.at("power_W_mean").get<double>());
+  EXPECT_GT(summary.at("power_W_mean").get<double>(), 0.0);
+  for (const char* part : {"casing", "disc_1"})
+    EXPECT_GT(summary.at("wear").at(part).at("wear_volume_m3").get<double>(), 0.0) << part;
+
+  io::Hdf5Handle frame = io::open_hdf5_file((dir / "frames" / "frame_000010.h5").string());
+  for (const char* part : {"casing", "shaft", "disc_1"})
+    EXPECT_EQ(io::read_real_dataset(frame.id(), std::string("meshes/") + part + "/wear_depth").size(),
+              io::dataset_shape(frame.id(), std::string("meshes/") + part + "/triangles")[0])
+        << part;
+}
+
+TEST(MillRun, BadMillInputIsRefusedWithTheKeyNamed)
+{
+  const ProcessResult wide = run_millsim({"check", small_mill().string(), "--set", "mill.disc_diameter=0.06"});
+  EXPECT_EQ(wide.exit_code, 2);
+  EXPECT_NE(wide.err.find("mill.disc_diameter"), std::string::npos) << wide.err;
+
+  const auto dir = scratch_directory("mill_stl");
+  const fs::path stl = write_text(dir / "broken.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0\n");
+  const fs::path scene = write_text(dir / "scene.toml", slurp(small_mill()) + "\n[mesh_walls.lid]\nfile = \"broken.stl\"\nmaterial = \"steel\"\n");
+  const ProcessResult broken = run_millsim({"run", scene.string(), "--out", (dir / "run").string(), "--quiet"});
+  EXPECT_EQ(broken.exit_code, 2);
+  EXPECT_NE(broken.err.find("mesh_walls.lid.file"), std::string::npos) << broken.err;
+  EXPECT_NE(broken.err.find("line 5"), std::string::npos) << broken.err;
+  EXPECT_FALSE(fs::exists(dir / "run" / "summary.json"));  // before any work
+}
+
+}  // namespace
+}  // namespace millsim::testing
