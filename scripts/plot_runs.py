@@ -118,6 +118,14 @@ def plot_wear_parts(runs, out):
     return None
 
 
+def binned_mean(x, y, bins):
+    """Bin centres and the mean of y in each of `bins` equal bins of x (NaN where empty)."""
+    edges = np.linspace(x.min(), x.max(), bins + 1)
+    which = np.clip(np.digitize(x, edges) - 1, 0, bins - 1)
+    mean = [y[which == k].mean() if np.any(which == k) else np.nan for k in range(bins)]
+    return 0.5 * (edges[1:] + edges[:-1]), mean
+
+
 def triangle_data(mesh):
     v = mesh["vertices"][()]
     t = mesh["triangles"][()]
@@ -159,10 +167,8 @@ def plot_wear_maps(runs, out):
             normal = np.cross(v[t[:, 1]] - v[t[:, 0]], v[t[:, 2]] - v[t[:, 0]])
             top = normal[:, 2] > 0.9 * np.linalg.norm(normal, axis=1)
             rho = np.hypot(centre[top, 0], centre[top, 1])
-            edges = np.linspace(rho.min(), rho.max(), 12)
-            which = np.clip(np.digitize(rho, edges) - 1, 0, len(edges) - 2)
-            mean = [depth[top][which == k].mean() * 1e9 if np.any(which == k) else np.nan for k in range(len(edges) - 1)]
-            ax.plot(0.5 * (edges[1:] + edges[:-1]), mean, marker="o", label=name)
+            radius, mean = binned_mean(rho, depth[top] * 1e9, 11)
+            ax.plot(radius, mean, marker="o", label=name)
         ax.set_xlabel("distance from the axis [m]")
         ax.set_ylabel("mean wear depth, top face [nm]")
         ax.set_title(f"Disc wear against radius, {label(run)}")
@@ -192,10 +198,8 @@ def plot_bead_speed(runs, out):
             continue
         rho = np.hypot(x[at_disc, 0], x[at_disc, 1])
         speed = np.linalg.norm(v[at_disc], axis=1)
-        edges = np.linspace(rho.min(), rho.max(), 16)
-        which = np.clip(np.digitize(rho, edges) - 1, 0, len(edges) - 2)
-        mean = [speed[which == k].mean() if np.any(which == k) else np.nan for k in range(len(edges) - 1)]
-        ax.plot(0.5 * (edges[1:] + edges[:-1]), mean, marker="o", label=f"{label(run)} ({at_disc.sum()} beads)")
+        radius, mean = binned_mean(rho, speed, 15)
+        ax.plot(radius, mean, marker="o", label=f"{label(run)} ({at_disc.sum()} beads)")
         drawn = True
     if not drawn:
         return "no run has beads at disc height"

@@ -192,6 +192,12 @@ private:
       const std::string p = "mesh_walls." + name + ".";
       std::filesystem::path file = r.text(p + "file");
       if (file.is_relative()) file = folder / file;
+      // The resolved scene (a run directory's scene.toml) names the file
+      // absolutely, so that it reads back from anywhere.
+      if (std::filesystem::exists(file)) {
+        file = std::filesystem::absolute(file).lexically_normal();
+        scene_.resolved.values.at(p + "file").value = file.string();
+      }
       MeshWallSettings w{name, file.string(), r.real(p + "scale"), material_index(p + "material"),
                          rotation(p, r.vector3(p + "axis_point"), r.vector3(p + "axis"))};
       if (!std::filesystem::exists(file)) fail(p + "file", "expected an existing STL file; " + file.string() + " does not exist");

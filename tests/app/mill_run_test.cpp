@@ -63,5 +63,38 @@ TEST(MillRun, BadMillInputIsRefusedWithTheKeyNamed)
   EXPECT_FALSE(fs::exists(dir / "run" / "summary.json"));  // before any work
 }
 
+TEST(MillRun, StlPartHoldsTheBedAndTheRunDirectoryReadsBack)
+{
+  // A floor plate from an ASCII STL file in millimetres (scale 0.001), 1 mm
+  // above the floor of tests/scenes/small_bed.toml's box, under its beads.
+  const auto dir = scratch_directory("stl_run");
+  fs::create_directories(dir / "parts");
+  write_text(dir / "parts" / "plate.stl", "solid plate\n"
+                                          "facet normal 0 0 1\nouter loop\nvertex -5 -5 1\nvertex 25 -5 1\nvertex 25 25 1\nendloop\nendfacet\n"
+                                          "facet normal 0 0 1\nouter loop\nvertex -5 -5 1\nvertex 25 25 1\nvertex -5 25 1\nendloop\nendfacet\n"
+                                          "endsolid plate\n");
+  std::string bed = slurp(fs::path(MILLSIM_SOURCE_DIR) / "tests" / "scenes" / "small_bed.toml");
+  const auto replace = [&bed](const std::string& from, const std::string& to) {
+    ASSERT_NE(bed.find(from), std::string::npos) << from;
+    bed.replace(bed.find(from), from.size(), to);
+  };
+  replace("lower = [0.0, 0.0, 0.0]\nupper = [0.02, 0.02, 0.02]", "lower = [0.0, 0.0, 0.002]\nupper = [0.02, 0.02, 0.02]");
+  const fs::path scene = write_text(dir / "scene.toml", bed + "\n[mesh_walls.plate]\nfile = \"parts/plate.stl\"\nscale = 0.001\nmaterial = \"steel\"\n");
+  const fs::path run = dir / "run";
+  ASSERT_EQ(run_millsim({"run", scene.string(), "--out", run.string(), "--quiet", "--set", "simulation.end_time=0.05",
+                         "--set", "power.window_start=0"}).exit_code, 0);
+  io::Hdf5Handle frame = io::open_hdf5_file((run / "frames" / "frame_000005.h5").string());
+  const auto x = io::read_real_dataset(frame.id(), "particles/position");
+  const auto r = io::read_real_dataset(frame.id(), "particles/radius");
+  double lowest = 1;
+  for (std::size_t i = 0; i < r.size(); ++i) lowest = std::min(lowest, x[3 * i + 2] - r[i]);
+  // Resting on the plate at z = 1 mm: overlaps of at most 1% of a radius
+  // (contact.max_overlap_ratio would have stopped the run otherwise).
+  EXPECT_GT(lowest, 0.001 - 0.01 * 1.5e-3);
+  EXPECT_LT(lowest, 0.0011);  // and the bed does rest on it
+  // The run's scene.toml names the STL file absolutely: it checks from anywhere.
+  EXPECT_EQ(run_millsim({"check", (run / "scene.toml").string()}).exit_code, 0);
+}
+
 }  // namespace
 }  // namespace millsim::testing
