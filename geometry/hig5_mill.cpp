@@ -2,6 +2,8 @@
 
 #include "revolved_shapes.hpp"
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -58,6 +60,26 @@ Hig5Mill make_hig5_mill(const Hig5Dimensions& d)
     add_ring(disc, around, z1, r_shaft, r_disc, rings, true);
     add_tube(disc, around, r_disc, z0, z1, divisions(d.disc_thickness, d.element_size), false);
     mill.discs.push_back(std::move(disc));
+  }
+
+  // Inlet and outlet: the floor and lid triangles whose centroids lie within
+  // the patch circles (at x = ±(R + r_shaft)/2).
+  const double patch_centre = 0.5 * (R + r_shaft);
+  mill.casing.patch.assign(mill.casing.triangles.size(), no_patch);
+  mill.inlet_area = mill.outlet_area = 0;
+  for (std::size_t t = 0; t < mill.casing.triangles.size(); ++t) {
+    const auto& tri = mill.casing.triangles[t];
+    const Eigen::Vector3d a = mill.casing.vertices[tri[0]], b = mill.casing.vertices[tri[1]], c = mill.casing.vertices[tri[2]];
+    const Eigen::Vector3d centroid = (a + b + c) / 3 - d.base_centre;
+    const double area = 0.5 * (b - a).cross(c - a).norm();
+    const bool floor = std::abs(centroid.z()) < 1e-12, lid = std::abs(centroid.z() - d.chamber_height) < 1e-12;
+    if (floor && std::hypot(centroid.x() - patch_centre, centroid.y()) < 0.5 * d.inlet_diameter) {
+      mill.casing.patch[t] = inlet_patch;
+      mill.inlet_area += area;
+    } else if (lid && std::hypot(centroid.x() + patch_centre, centroid.y()) < 0.5 * d.outlet_diameter) {
+      mill.casing.patch[t] = outlet_patch;
+      mill.outlet_area += area;
+    }
   }
 
   mill.enclosed_volume = M_PI * R * R * d.chamber_height;

@@ -22,14 +22,19 @@ struct Hig5Dimensions {
   double disc_spacing = 0.039;           // m, from one disc's bottom face to the next's (assumed)
   double bottom_clearance = 0.020;       // m, floor to the bottom disc's bottom face (assumed)
   double element_size = 0.01;            // m, largest triangle edge along the surfaces (about)
+  // Circular inlet in the floor and outlet in the lid, centred halfway
+  // between shaft and casing, on opposite sides (positions and size assumed).
+  double inlet_diameter = 0.02;   // m
+  double outlet_diameter = 0.02;  // m
 };
 
 struct Hig5Mill {
-  TriangleMesh casing;              // wall, floor and lid; static
+  TriangleMesh casing;              // wall, floor and lid; static; `patch` marks the inlet and outlet triangles
   TriangleMesh shaft;               // rotates
   std::vector<TriangleMesh> discs;  // disc_1 (bottom) .. disc_N; rotate
   double enclosed_volume;           // m³, inside the casing
   double chamber_volume;            // m³, enclosed minus shaft and discs: what media and fluid fill
+  double inlet_area, outlet_area;   // m², of the triangles marked (≈ π·d²/4)
   std::size_t triangle_count() const;
 };
 

@@ -33,8 +33,10 @@ std::string mesh_summary(const dem::MeshParts& meshes)
   std::snprintf(line, sizeof line, "; %zu triangles in all.\n", total);
   text += line;
   if (meshes.enclosed_volume > 0) {
-    std::snprintf(line, sizeof line, "# The mill encloses %.4g L; shaft and discs leave %.4g L for media and fluid.\n",
-                  1e3 * meshes.enclosed_volume, 1e3 * meshes.chamber_volume);
+    std::snprintf(line, sizeof line,
+                  "# The mill encloses %.4g L; shaft and discs leave %.4g L for media and fluid; inlet %.3g cm², outlet %.3g cm² "
+                  "(marked triangles).\n",
+                  1e3 * meshes.enclosed_volume, 1e3 * meshes.chamber_volume, 1e4 * meshes.inlet_area, 1e4 * meshes.outlet_area);
     text += line;
   }
   return text;

@@ -25,6 +25,8 @@ MeshParts build_mesh_parts(const scene::Scene& scene)
     d.disc_spacing = m.disc_spacing;
     d.bottom_clearance = m.bottom_clearance;
     d.element_size = m.element_size;
+    d.inlet_diameter = m.inlet_diameter;
+    d.outlet_diameter = m.outlet_diameter;
     geometry::Hig5Mill mill;
     try {
       mill = geometry::make_hig5_mill(d);
@@ -38,6 +40,8 @@ MeshParts build_mesh_parts(const scene::Scene& scene)
     for (auto& disc : mill.discs) result.parts.push_back({std::move(disc), m.material, m.agitator});
     result.enclosed_volume = mill.enclosed_volume;
     result.chamber_volume = mill.chamber_volume;
+    result.inlet_area = mill.inlet_area;
+    result.outlet_area = mill.outlet_area;
   }
   for (const auto& w : scene.mesh_walls) {
     try {

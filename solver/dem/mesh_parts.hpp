@@ -19,6 +19,7 @@ struct MeshParts {
   std::vector<MeshPart> parts;
   double enclosed_volume = 0;  // m³, of the mill casing (0 without [mill])
   double chamber_volume = 0;   // m³, left for media and fluid
+  double inlet_area = 0, outlet_area = 0;  // m², of the marked casing triangles
 };
 
 // Throws InputError naming the key (mill.*, mesh_walls.NAME.file) when a part

@@ -268,6 +268,7 @@ private:
       io::MeshSnapshot snapshot = mesh_snapshot(part.mesh, part.rotation, part.rotation.angle(t));
       const std::size_t n = part.mesh.triangles.size();
       snapshot.cell_fields.push_back({"wear_depth", "m", 1, std::vector<double>(wear.begin() + first, wear.begin() + first + n), {}, {}});
+      if (!part.mesh.patch.empty()) snapshot.cell_fields.push_back({"patch", "-", 1, {}, part.mesh.patch, {}});
       first += n;
       frame.meshes.push_back(std::move(snapshot));
     }

@@ -177,6 +177,8 @@ private:
                      r.real("mill.disc_spacing"),
                      r.real("mill.bottom_clearance"),
                      r.real("mill.element_size"),
+                     r.real("mill.inlet_diameter"),
+                     r.real("mill.outlet_diameter"),
                      material_index("mill.material"),
                      rotation("mill.", base, {0, 0, 1})};
       if (!(m.disc_diameter < m.chamber_diameter)) fail("mill.disc_diameter", "expected less than mill.chamber_diameter");

@@ -88,7 +88,7 @@ struct MillSettings {
   Vector3 base_center;
   double chamber_diameter, chamber_height, shaft_diameter, disc_diameter, disc_thickness;
   int disc_count;
-  double disc_spacing, bottom_clearance, element_size;
+  double disc_spacing, bottom_clearance, element_size, inlet_diameter, outlet_diameter;
   int material;
   PartRotation agitator;
 };

@@ -215,6 +215,10 @@ const std::vector<KeySpec>& scene_keys()
       real("mill.bottom_clearance", "m", 0.020, positive(), "From the floor to the bottom disc's bottom face (assumed)."),
       real("mill.element_size", "m", 0.01, positive(),
            "Largest triangle edge along the surfaces (about); the circumference gets 2π·R/element_size segments."),
+      real("mill.inlet_diameter", "m", 0.02, positive(),
+           "Circular inlet in the floor, halfway between shaft and casing (assumed); its triangles are marked "
+           "patch 1 in the casing's `patch` cell field (for the fluid)."),
+      real("mill.outlet_diameter", "m", 0.02, positive(), "Circular outlet in the lid, opposite the inlet (assumed); patch 2."),
       real("mill.speed_rpm", "rpm", 0.0, non_negative(), "Final speed of the shaft and discs (paper: 300, 450, 600 rpm water; 550 rpm slurry)."),
       real("mill.ramp_time", "s", 0.5, non_negative(), "Duration of the linear ramp from rest to speed_rpm (paper: 0.5 s)."),
       real("mill.start_time", "s", 0.0, non_negative(), "Time at which the ramp begins (e.g. after the media have settled)."),

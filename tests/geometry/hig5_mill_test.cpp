@@ -60,6 +60,29 @@ TEST(Hig5Mill, DiscNormalsPointOutOfTheDisc)
   }
 }
 
+TEST(Hig5Mill, InletAndOutletPatchesCoverTheirCircles)
+{
+  // The marked triangles (centroid inside the circle) approach π·d²/4 as the
+  // mesh is refined: 2.87 against 3.14 cm² at the default 10 mm elements,
+  // 3.16 at 2 mm.
+  Hig5Dimensions d;
+  const double circle = M_PI * 0.01 * 0.01;
+  const Hig5Mill coarse = make_hig5_mill(d);
+  EXPECT_NEAR(coarse.inlet_area, circle, 0.15 * circle);
+  d.element_size = 0.002;
+  const Hig5Mill fine = make_hig5_mill(d);
+  EXPECT_NEAR(fine.inlet_area, circle, 0.03 * circle);
+  EXPECT_NEAR(fine.outlet_area, circle, 0.03 * circle);
+  ASSERT_EQ(fine.casing.patch.size(), fine.casing.triangles.size());
+  for (std::size_t t = 0; t < fine.casing.triangles.size(); ++t) {
+    if (fine.casing.patch[t] == no_patch) continue;
+    const Eigen::Vector3d centroid =
+        (fine.casing.vertices[fine.casing.triangles[t][0]] + fine.casing.vertices[fine.casing.triangles[t][1]] +
+         fine.casing.vertices[fine.casing.triangles[t][2]]) / 3;
+    EXPECT_NEAR(centroid.z(), fine.casing.patch[t] == inlet_patch ? 0.0 : d.chamber_height, 1e-12);  // floor and lid
+  }
+}
+
 TEST(Hig5Mill, RefusesPartsThatDoNotFit)
 {
   Hig5Dimensions d;
