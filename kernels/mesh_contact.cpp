@@ -185,12 +185,12 @@ MeshContactSummary mesh_contact_forces(const ParticleState& state, MeshWalls& wa
               const Candidate& other = found[o];
               if (other.feature == triangle_face)
                 keep = is_edge ? !triangle_has_edge(topology, other.triangle, id) : !triangle_has_vertex(topology, other.triangle, id);
-              else if (counted[o] && other.feature == candidate.feature && feature_id(topology, other) == id)
-                keep = false;  // the same edge or vertex, already counted from another triangle
-              else if (counted[o] && is_vertex && other.feature <= triangle_edge_ca && edge_has_vertex(topology, other, id))
-                keep = false;
-              else if (counted[o] && is_vertex && other.feature >= triangle_vertex_a && feature_id(topology, other) == id)
-                keep = false;
+              else if (!counted[o])
+                continue;
+              else if (other.feature <= triangle_edge_ca)  // a counted edge: the same one, or one through this vertex
+                keep = is_edge ? feature_id(topology, other) != id : !edge_has_vertex(topology, other, id);
+              else  // a counted vertex: the same one (an edge contact never touches a vertex region)
+                keep = !(is_vertex && feature_id(topology, other) == id);
             }
             counted[c] = keep;
           }
