@@ -48,16 +48,15 @@ Hig5Mill make_hig5_mill(const Hig5Dimensions& d)
   add_tube(mill.shaft, around, r_shaft, d.bottom_clearance, d.chamber_height, divisions(d.chamber_height - d.bottom_clearance, d.element_size),
            false);
 
-  const int rings = divisions(r_disc - r_shaft, d.element_size);
+  // Each disc is a closed solid (full faces: the part inside the shaft is
+  // out of the beads' reach), so that insertion can tell its inside.
+  const int rings = divisions(r_disc, d.element_size);
   for (int k = 0; k < d.disc_count; ++k) {
     TriangleMesh disc;
     disc.name = "disc_" + std::to_string(k + 1);
     const double z0 = d.bottom_clearance + k * d.disc_spacing, z1 = z0 + d.disc_thickness;
-    if (k == 0)
-      add_ring(disc, around, z0, 0, r_disc, divisions(r_disc, d.element_size), false);
-    else
-      add_ring(disc, around, z0, r_shaft, r_disc, rings, false);
-    add_ring(disc, around, z1, r_shaft, r_disc, rings, true);
+    add_ring(disc, around, z0, 0, r_disc, rings, false);
+    add_ring(disc, around, z1, 0, r_disc, rings, true);
     add_tube(disc, around, r_disc, z0, z1, divisions(d.disc_thickness, d.element_size), false);
     mill.discs.push_back(std::move(disc));
   }

@@ -31,7 +31,7 @@ struct Hig5Dimensions {
 struct Hig5Mill {
   TriangleMesh casing;              // wall, floor and lid; static; `patch` marks the inlet and outlet triangles
   TriangleMesh shaft;               // rotates
-  std::vector<TriangleMesh> discs;  // disc_1 (bottom) .. disc_N; rotate
+  std::vector<TriangleMesh> discs;  // disc_1 (bottom) .. disc_N, closed solids; rotate
   double enclosed_volume;           // m³, inside the casing
   double chamber_volume;            // m³, enclosed minus shaft and discs: what media and fluid fill
   double inlet_area, outlet_area;   // m², of the triangles marked (≈ π·d²/4)

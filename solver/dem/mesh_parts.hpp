@@ -26,7 +26,11 @@ struct MeshParts {
 // cannot be built or read.
 MeshParts build_mesh_parts(const scene::Scene& scene);
 
-// Whether a sphere at x of radius r stays clear of every part (at angle 0).
+// Whether a sphere at x of radius r stays clear of every part (at angle 0):
+// at least r from every triangle, not inside a closed solid part (every edge
+// in two triangles, normals outwards: a disc) and not outside a closed
+// enclosure (normals inwards: the casing), told by the parity of a ray's
+// crossings.
 class MeshClearance {
 public:
   explicit MeshClearance(const std::vector<MeshPart>& parts);
@@ -36,8 +40,12 @@ private:
   struct Box {
     double lower[3], upper[3];
   };
+  bool in_solid(const Eigen::Vector3d& x) const;  // inside a solid part or outside an enclosure
   std::vector<std::array<Eigen::Vector3d, 3>> triangles_;
   std::vector<Box> boxes_;
+  std::vector<int> closed_part_;  // per triangle: its part's index when the part is closed, else -1
+  std::vector<bool> closed_, solid_;  // per part
+  int part_count_ = 0;
 };
 
 }  // namespace millsim::dem

@@ -242,7 +242,7 @@ const std::vector<KeySpec>& scene_keys()
       real("particles.initial_size_ratio", "-", 1.0, {0.5, 1, true, true},
            "Diameters at insertion as a fraction of the drawn ones, growing linearly to full size over "
            "growth_time: inserts a charge denser than the insertion lattice allows (the paper's 8.93 kg in the "
-           "HIG5 needs 0.95). Masses, inertias and stiffnesses follow the diameter."),
+           "HIG5 needs 0.92). Masses, inertias and stiffnesses follow the diameter."),
       real("particles.growth_time", "s", 0.0, non_negative(), "Duration of the growth to full size (needed when initial_size_ratio < 1)."),
       real("particles.velocity_spread", "m/s", 0.0, non_negative(),
            "Random velocity added to each sphere: every component uniform in [−spread, spread] (seeded), e.g. to start "

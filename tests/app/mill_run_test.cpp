@@ -40,6 +40,16 @@ TEST(MillRun, EnergyBalanceTorquePowerAndWear)
   for (const char* part : {"casing", "disc_1"})
     EXPECT_GT(summary.at("wear").at(part).at("wear_volume_m3").get<double>(), 0.0) << part;
 
+  // No bead was inserted inside the disc (a closed solid): every centre in
+  // the disc's slab lies beyond its rim.
+  {
+    io::Hdf5Handle first = io::open_hdf5_file((dir / "frames" / "frame_000000.h5").string());
+    const auto x = io::read_real_dataset(first.id(), "particles/position");
+    for (std::size_t i = 0; i < x.size() / 3; ++i)
+      if (x[3 * i + 2] > 0.008 && x[3 * i + 2] < 0.013) {
+        EXPECT_GT(std::hypot(x[3 * i], x[3 * i + 1]), 0.018) << "bead " << i;
+      }
+  }
   io::Hdf5Handle frame = io::open_hdf5_file((dir / "frames" / "frame_000010.h5").string());
   for (const char* part : {"casing", "shaft", "disc_1"})
     EXPECT_EQ(io::read_real_dataset(frame.id(), std::string("meshes/") + part + "/wear_depth").size(),
