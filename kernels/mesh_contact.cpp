@@ -38,6 +38,7 @@ struct Candidate {
   int part;
   int feature;  // TriangleFeature
   Vec3 point;   // closest point, body frame of the part
+  Vec3 offset;  // from it to the centre, body frame
   Real distance2;
 };
 
@@ -161,7 +162,7 @@ MeshContactSummary mesh_contact_forces(const ParticleState& state, MeshWalls& wa
             const Vec3 d = body - q.point;
             const Real distance2 = dot(d, d);
             if (distance2 < r_i * r_i && distance2 > 0 && count < max_candidates)
-              found[count++] = Candidate{t, p, q.feature, q.point, distance2};
+              found[count++] = Candidate{t, p, q.feature, q.point, d, distance2};
           }
         }
         if (count == 0) {
@@ -225,8 +226,7 @@ MeshContactSummary mesh_contact_forces(const ParticleState& state, MeshWalls& wa
                               ? contact.triangle
                               : (contact.feature <= triangle_edge_ca ? triangles + id : triangles + edges + id);
           const Real distance = math::sqrt(contact.distance2);
-          const Vec3 body = m.axis_point + rotate(x_i - m.axis_point, m.axis, m.cos_angle, -m.sin_angle);
-          const Vec3 n = rotate((1 / distance) * (body - contact.point), m.axis, m.cos_angle, m.sin_angle);
+          const Vec3 n = rotate((1 / distance) * contact.offset, m.axis, m.cos_angle, m.sin_angle);
           const Vec3 lever = rotate(contact.point - m.axis_point, m.axis, m.cos_angle, m.sin_angle);
           const Vec3 wall_velocity = m.angular_velocity * cross(m.axis, lever);
 

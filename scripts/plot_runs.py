@@ -42,6 +42,17 @@ def read_csv(path):
     return {n: data[:, k] for k, n in enumerate(names)}
 
 
+def finish(fig, ax, out, name, xlabel, ylabel, title, legend=True):
+    """Labels, legend and the PNG file `name` in `out`."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    if legend:
+        ax.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, name), dpi=120)
+
+
 def label(run):
     return os.path.basename(os.path.normpath(run))
 
@@ -70,12 +81,7 @@ def plot_power(runs, out):
         drawn = True
     if not drawn:
         return "no run has a turning part"
-    ax.set_xlabel("time [s]")
-    ax.set_ylabel("drive power [W] (mean per output interval)")
-    ax.set_title("Power draw (dashed: mean over the steady window)")
-    ax.legend()
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "power.png"), dpi=120)
+    finish(fig, ax, out, "power.png", "time [s]", "drive power [W] (mean per output interval)", "Power draw (dashed: mean over the steady window)")
     return None
 
 
@@ -86,12 +92,7 @@ def plot_spectrum(runs, out):
         centre = np.sqrt(sp["energy_lower"] * sp["energy_upper"])
         keep = sp["collisions_per_second"] > 0
         ax.loglog(centre[keep], sp["collisions_per_second"][keep], marker=".", label=label(run))
-    ax.set_xlabel("normal collision energy ½·m*·v_n² [J]")
-    ax.set_ylabel("collisions per second per bin")
-    ax.set_title("Bead–bead contact energy spectrum")
-    ax.legend()
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "spectrum.png"), dpi=120)
+    finish(fig, ax, out, "spectrum.png", "normal collision energy ½·m*·v_n² [J]", "collisions per second per bin", "Bead–bead contact energy spectrum")
 
 
 def plot_wear_parts(runs, out):
@@ -169,12 +170,7 @@ def plot_wear_maps(runs, out):
             rho = np.hypot(centre[top, 0], centre[top, 1])
             radius, mean = binned_mean(rho, depth[top] * 1e9, 11)
             ax.plot(radius, mean, marker="o", label=name)
-        ax.set_xlabel("distance from the axis [m]")
-        ax.set_ylabel("mean wear depth, top face [nm]")
-        ax.set_title(f"Disc wear against radius, {label(run)}")
-        ax.legend()
-        fig.tight_layout()
-        fig.savefig(os.path.join(out, "wear_discs.png"), dpi=120)
+        finish(fig, ax, out, "wear_discs.png", "distance from the axis [m]", "mean wear depth, top face [nm]", f"Disc wear against radius, {label(run)}")
         return None
     return "no run has a mill casing in its frames"
 
@@ -203,12 +199,7 @@ def plot_bead_speed(runs, out):
         drawn = True
     if not drawn:
         return "no run has beads at disc height"
-    ax.set_xlabel("distance from the axis [m]")
-    ax.set_ylabel("mean bead speed [m/s]")
-    ax.set_title("Bead speed at disc height (last frame)")
-    ax.legend()
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "bead_speed.png"), dpi=120)
+    finish(fig, ax, out, "bead_speed.png", "distance from the axis [m]", "mean bead speed [m/s]", "Bead speed at disc height (last frame)")
     return None
 
 
