@@ -138,7 +138,11 @@ MeshContactSummary mesh_contact_forces(const ParticleState& state, MeshWalls& wa
         for (int p = 0; p < part_count; ++p) {
           const MeshPart& part = parts(p);
           const PartMotion& m = part.motion;
-          const Vec3 body = m.axis_point + rotate(x_i - m.axis_point, m.axis, m.cos_angle, -m.sin_angle);
+          const Vec3 from_axis = x_i - m.axis_point;
+          const Real axial = dot(from_axis, m.axis);
+          if (!(axial >= part.axial_lower && axial <= part.axial_upper && dot(from_axis, from_axis) - axial * axial <= part.radial_reach2))
+            continue;
+          const Vec3 body = m.axis_point + rotate(from_axis, m.axis, m.cos_angle, -m.sin_angle);
           const Real coordinate[3] = {body.x, body.y, body.z};
           int cell[3];
           bool inside = true;
@@ -166,7 +170,10 @@ MeshContactSummary mesh_contact_forces(const ParticleState& state, MeshWalls& wa
           }
         }
         if (count == 0) {
-          for (int k = 0; k < mesh_contacts_per_particle; ++k) history(i, k).feature = -1;
+          // Slots fill from the first, so a free first slot means no history
+          // to clear (most particles, most steps: no store).
+          if (history(i, 0).feature != -1)
+            for (int k = 0; k < mesh_contacts_per_particle; ++k) history(i, k).feature = -1;
           return;
         }
 

@@ -47,6 +47,12 @@ struct MeshPart {
   // Wall side of the series spring, as for AnalyticWall.
   Real stiffness_per_radius;  // N/m²
   Real stiffness_constant;    // N/m
+  // The part's extent about its axis, grown by the largest contact reach:
+  // axial coordinate range along the axis from axis_point, and the squared
+  // largest distance from the axis. Both are unchanged by the rotation, so a
+  // particle out of this reach skips the part before being rotated into it.
+  Real axial_lower, axial_upper;  // m
+  Real radial_reach2;             // m²
   // Uniform bins over the part's body-frame bounding box grown by the
   // largest contact reach: bin b lists every triangle within that reach of it.
   Real bin_lower[3];  // m

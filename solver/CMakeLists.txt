@@ -9,6 +9,7 @@ add_library(millsim_solver STATIC
   dem/dem_model.cpp
   dem/insertion.cpp
   dem/mesh_parts.cpp
+  dem/saved_bed.cpp
   errors.cpp
   io/atomic_file.cpp
   io/hdf5_file.cpp

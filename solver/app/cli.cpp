@@ -3,6 +3,7 @@
 #include "kernels/types.hpp"
 #include "solver/build_info.hpp"
 #include "solver/dem/insertion.hpp"
+#include "solver/dem/saved_bed.hpp"
 #include "solver/errors.hpp"
 #include "solver/run/simulation.hpp"
 #include "solver/scene/scene.hpp"
@@ -146,7 +147,13 @@ int run_cli(int argc, const char* const* argv, const CliEnvironment& env)
       std::string report;
       const dem::MeshParts meshes = dem::build_mesh_parts(scene);
       if (!meshes.parts.empty()) report += mesh_summary(meshes);
-      if (scene.particles) {
+      if (scene.particles && scene.particles->restart_from) {
+        const dem::InsertionReport r = dem::load_saved_bed(scene).report;
+        char text[320];
+        std::snprintf(text, sizeof text, "\n# A run starts from the %zu particles (%.6g kg) that the earlier run saved at t = %.6g s\n"
+                      "# and steps with a time step of %.6g s.\n", r.count, r.mass, *r.saved_time, scene.time_step);
+        report += text;
+      } else if (scene.particles) {
         const dem::MeshClearance clearance(meshes.parts);
         const dem::InsertionReport r = dem::insert_particles(scene, meshes.parts.empty() ? nullptr : &clearance).report;
         char text[320];

@@ -62,6 +62,9 @@ MeshWalls upload_mesh_walls(const std::vector<MeshPartInput>& parts, Real reach,
     welder.start_from(welder.count());  // parts never share vertices
     const std::size_t first_triangle = t;
     Eigen::Vector3d lower = Eigen::Vector3d::Constant(1e300), upper = Eigen::Vector3d::Constant(-1e300);
+    const Eigen::Vector3d axis_point{parts[p].axis_point.x, parts[p].axis_point.y, parts[p].axis_point.z};
+    const Eigen::Vector3d axis{parts[p].axis.x, parts[p].axis.y, parts[p].axis.z};
+    double axial_lower = 1e300, axial_upper = -1e300, radial = 0;
     for (const auto& tri : mesh.triangles) {
       const Eigen::Vector3d a = mesh.vertices.at(tri[0]), b = mesh.vertices.at(tri[1]), c = mesh.vertices.at(tri[2]);
       const double doubled_area = (b - a).cross(c - a).norm();
@@ -74,6 +77,12 @@ MeshWalls upload_mesh_walls(const std::vector<MeshPartInput>& parts, Real reach,
         vertex[k] = welder.id(corner[k]);
         lower = lower.cwiseMin(corner[k]);
         upper = upper.cwiseMax(corner[k]);
+        // A triangle's points are convex combinations of its corners, so the
+        // corners bound its axial range and its distance from the axis.
+        const double axial = (corner[k] - axis_point).dot(axis);
+        axial_lower = std::min(axial_lower, axial);
+        axial_upper = std::max(axial_upper, axial);
+        radial = std::max(radial, (corner[k] - axis_point - axial * axis).norm());
       }
       topology(t, 0) = static_cast<int>(p);
       for (int k = 0; k < 3; ++k) {
@@ -95,6 +104,9 @@ MeshWalls upload_mesh_walls(const std::vector<MeshPartInput>& parts, Real reach,
     part.material = parts[p].material;
     part.stiffness_per_radius = parts[p].stiffness_per_radius;
     part.stiffness_constant = parts[p].stiffness_constant;
+    part.axial_lower = axial_lower - reach;
+    part.axial_upper = axial_upper + reach;
+    part.radial_reach2 = (radial + reach) * (radial + reach);
     const Eigen::Vector3d extent = (upper - lower).array() + 2 * reach;
     part.bin_size = std::max(2 * reach, extent.maxCoeff() / 128);
     for (int d = 0; d < 3; ++d) {

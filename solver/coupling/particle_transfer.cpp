@@ -12,6 +12,7 @@ ParticleState upload_particles(const InitialParticles& initial)
   ParticleState state(n);
   auto position = Kokkos::create_mirror_view(state.position);
   auto velocity = Kokkos::create_mirror_view(state.velocity);
+  auto spin = Kokkos::create_mirror_view(state.angular_velocity);
   auto mass = Kokkos::create_mirror_view(state.mass);
   auto inertia = Kokkos::create_mirror_view(state.inertia);
   auto material = Kokkos::create_mirror_view(state.material);
@@ -23,6 +24,7 @@ ParticleState upload_particles(const InitialParticles& initial)
     for (int d = 0; d < 3; ++d) {
       position(i, d) = initial.position[i][d];
       velocity(i, d) = initial.velocity[i][d];
+      spin(i, d) = initial.angular_velocity.empty() ? 0.0 : initial.angular_velocity[i][d];
     }
     position(i, 3) = r;
     mass(i) = m;
@@ -33,6 +35,7 @@ ParticleState upload_particles(const InitialParticles& initial)
   }
   Kokkos::deep_copy(state.position, position);
   Kokkos::deep_copy(state.velocity, velocity);
+  Kokkos::deep_copy(state.angular_velocity, spin);
   Kokkos::deep_copy(state.mass, mass);
   Kokkos::deep_copy(state.inertia, inertia);
   Kokkos::deep_copy(state.material, material);

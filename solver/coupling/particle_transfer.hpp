@@ -14,6 +14,7 @@ namespace millsim::coupling {
 struct InitialParticles {
   std::vector<std::array<double, 3>> position;  // m
   std::vector<std::array<double, 3>> velocity;  // m/s
+  std::vector<std::array<double, 3>> angular_velocity;  // rad/s (empty: at rest)
   std::vector<double> radius;                   // m
   std::vector<double> density;                  // kg/m³
   std::vector<int> material;

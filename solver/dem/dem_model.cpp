@@ -75,11 +75,15 @@ void DemModel::update_contact_search(ParticleState& state, long long step, doubl
                               "] m: they passed through a wall (too large a time step or too fast an impact?)");
 }
 
-void DemModel::compute_forces(ParticleState& state, Real dt, long long step, double time)
+void DemModel::compute_particle_forces(ParticleState& state, Real dt)
 {
   particles_ = particle_contact_forces(state, search_.list(), pairs_, dt, spectrum_);
   if (walls_device_.extent(0) > 0)
     walls_ = wall_contact_forces(state, wall_contacts_, walls_device_, pairs_, dt);
+}
+
+void DemModel::compute_mesh_forces(ParticleState& state, Real dt, double time)
+{
   if (!rotations_.empty()) {
     std::vector<double> angle(rotations_.size());
     for (std::size_t p = 0; p < rotations_.size(); ++p) {
@@ -89,6 +93,10 @@ void DemModel::compute_forces(ParticleState& state, Real dt, long long step, dou
     coupling::set_part_motion(mesh_walls_, host_parts_, angle, angular_velocity_);
     meshes_ = mesh_contact_forces(state, mesh_walls_, mesh_contacts_, pairs_, dt);
   }
+}
+
+void DemModel::check_overlaps(const ParticleState& state, long long step, double time) const
+{
   const ContactSummary* worst = walls_.max_overlap_ratio > particles_.max_overlap_ratio ? &walls_ : &particles_;
   if (meshes_.contacts.max_overlap_ratio > worst->max_overlap_ratio) worst = &meshes_.contacts;
   if (worst->max_overlap_ratio > max_overlap_ratio_)

@@ -31,7 +31,18 @@ public:
   // Forces and torques at the current positions from particle, wall and mesh
   // contacts, with the mesh parts at their angles at `time`. Throws
   // SimulationError for an overlap above contact.max_overlap_ratio.
-  void compute_forces(ParticleState& state, Real dt, long long step, double time);
+  void compute_forces(ParticleState& state, Real dt, long long step, double time)
+  {
+    compute_particle_forces(state, dt);
+    compute_mesh_forces(state, dt, time);
+    check_overlaps(state, step, time);
+  }
+  // The same in three parts, for timing them apart: particle and analytic
+  // wall contacts; mesh contacts; the overlap check of both.
+  void compute_particle_forces(ParticleState& state, Real dt);
+  void compute_mesh_forces(ParticleState& state, Real dt, double time);
+  void check_overlaps(const ParticleState& state, long long step, double time) const;
+  bool has_meshes() const { return !rotations_.empty(); }
 
   const ContactSummary& last_particle_contacts() const { return particles_; }
   const ContactSummary& last_wall_contacts() const { return walls_; }

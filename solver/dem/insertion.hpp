@@ -8,6 +8,8 @@
 #include "solver/coupling/particle_transfer.hpp"
 #include "solver/scene/scene.hpp"
 
+#include <optional>
+
 namespace millsim::dem {
 
 struct InsertionReport {
@@ -17,6 +19,8 @@ struct InsertionReport {
   double region_volume = 0;     // m³
   double packing_fraction = 0;  // solid volume / region volume
   std::size_t lattice_sites = 0;
+  // For particles.restart_from: the time of the earlier run's frame read (s).
+  std::optional<double> saved_time;
 };
 
 struct Insertion {

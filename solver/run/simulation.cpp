@@ -145,9 +145,13 @@ private:
   {
     if (!options_.show_progress) return;
     const auto& r = world_.insertion;
-    char line[256];
-    std::snprintf(line, sizeof line, "millsim: inserted %zu particles, %.6g kg, packing fraction %.4f of the region (%zu lattice sites); time step %.4g s\n",
-                  r.count, r.mass, r.packing_fraction, r.lattice_sites, dt_);
+    char line[1024];
+    if (r.saved_time)
+      std::snprintf(line, sizeof line, "millsim: started from %zu saved particles, %.6g kg (frame at t = %.6g s of %s); time step %.4g s\n",
+                    r.count, r.mass, *r.saved_time, scene_.particles->restart_from->c_str(), dt_);
+    else
+      std::snprintf(line, sizeof line, "millsim: inserted %zu particles, %.6g kg, packing fraction %.4f of the region (%zu lattice sites); time step %.4g s\n",
+                    r.count, r.mass, r.packing_fraction, r.lattice_sites, dt_);
     log_ << line;
   }
 
@@ -167,8 +171,14 @@ private:
         auto timer = timers_.measure("contact search");
         dem_->update_contact_search(world_.particles, step, step * dt_);
       }
-      auto timer = timers_.measure("contact forces");
-      dem_->compute_forces(world_.particles, dt_, step, step * dt_);
+      {
+        auto timer = timers_.measure("contact forces");
+        dem_->compute_particle_forces(world_.particles, dt_);
+      }
+      // Mesh contacts (and the drive's power) timed apart when there are any.
+      auto timer = timers_.measure(dem_->has_meshes() ? "mesh contacts" : "contact forces");
+      dem_->compute_mesh_forces(world_.particles, dt_, step * dt_);
+      dem_->check_overlaps(world_.particles, step, step * dt_);
       if (!world_.meshes.parts.empty()) {
         // The torque on the agitator, not on the casing (which the media turn
         // the other way).
@@ -323,7 +333,11 @@ private:
     s["scene_file"] = scene_.resolved.file;
     s["started_at"] = started_at_;
     s["particles"] = world_.particles.size();
-    if (scene_.particles) {
+    if (scene_.particles && scene_.particles->restart_from) {
+      s["restart_from"] = *scene_.particles->restart_from;
+      s["restart_frame_time_s"] = *world_.insertion.saved_time;
+      s["particle_mass_kg"] = world_.insertion.mass;
+    } else if (scene_.particles) {
       s["inserted_mass_kg"] = world_.insertion.mass;
       s["packing_fraction"] = world_.insertion.packing_fraction;
     }

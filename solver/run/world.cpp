@@ -1,6 +1,7 @@
 #include "world.hpp"
 
 #include "geometry/box_mesh.hpp"
+#include "solver/dem/saved_bed.hpp"
 #include "solver/coupling/particle_transfer.hpp"
 
 namespace millsim::run {
@@ -11,8 +12,13 @@ World build_world(const scene::Scene& scene)
   world.meshes = dem::build_mesh_parts(scene);
   coupling::InitialParticles initial;
   if (scene.particles) {
-    const dem::MeshClearance clearance(world.meshes.parts);
-    dem::Insertion insertion = dem::insert_particles(scene, world.meshes.parts.empty() ? nullptr : &clearance);
+    dem::Insertion insertion;
+    if (scene.particles->restart_from) {
+      insertion = dem::load_saved_bed(scene);
+    } else {
+      const dem::MeshClearance clearance(world.meshes.parts);
+      insertion = dem::insert_particles(scene, world.meshes.parts.empty() ? nullptr : &clearance);
+    }
     initial = std::move(insertion.particles);
     world.insertion = insertion.report;
   }

@@ -299,7 +299,21 @@ private:
     const ResolvedScene& r = scene_.resolved;
     ParticleBlock block{};
     block.material = material_index("particles.material");
-    if (r.has("particles.count") == r.has("particles.mass")) {
+    if (r.has("particles.restart_from")) {
+      // As mesh files: resolved absolutely, so the run's scene.toml reads back from anywhere.
+      std::filesystem::path run = r.text("particles.restart_from");
+      if (run.is_relative()) run = std::filesystem::path(r.file).parent_path() / run;
+      if (!std::filesystem::exists(run / "results.h5") || !std::filesystem::exists(run / "scene.toml")) {
+        fail("particles.restart_from", "expected a run directory of millsim (with results.h5 and scene.toml); " + run.string() +
+                                           " has none");
+      } else {
+        run = std::filesystem::absolute(run).lexically_normal();
+        scene_.resolved.values.at("particles.restart_from").value = run.string();
+        block.restart_from = run.string();
+      }
+      if (r.real("particles.initial_size_ratio") != 1)
+        fail("particles.initial_size_ratio", "expected 1 with particles.restart_from: the saved particles have their sizes");
+    } else if (r.has("particles.count") == r.has("particles.mass")) {
       fail(r.has("particles.count") ? "particles.mass" : "particles.count", "expected exactly one of particles.count and particles.mass");
     } else if (r.has("particles.count")) {
       block.count = r.integer("particles.count");
@@ -314,8 +328,13 @@ private:
       fail("particles.growth_time", "expected a positive time when particles.initial_size_ratio is below 1");
 
     Region& region = block.region;
-    region.cylinder = r.text("particles.region.shape") == "cylinder";
-    if (region.cylinder) {
+    const bool inserted = !r.has("particles.restart_from");
+    if (inserted && !r.sections.count("particles.region"))
+      issues_.push_back({r.file, 0, "particles.region", "", "expected a table [particles.region] (or particles.restart_from)"});
+    region.cylinder = r.has("particles.region.shape") && r.text("particles.region.shape") == "cylinder";
+    if (!r.sections.count("particles.region")) {
+      // A saved bed: nothing to insert.
+    } else if (region.cylinder) {
       for (const char* key : {"lower", "upper"}) only_for(std::string("particles.region.") + key, "for shape = \"box\"");
       for (const char* key : {"base_center", "height", "outer_radius"})
         require(std::string("particles.region.") + key, "a value for shape = \"cylinder\"");
@@ -368,7 +387,7 @@ private:
 
     if (!scene_.domain) {
       if (!r.sections.count("domain")) issues_.push_back({r.file, 0, "domain", "", "expected a table [domain]: a scene with particles needs one"});
-    } else {
+    } else if (r.sections.count("particles.region")) {
       const Box& d = *scene_.domain;
       const Box b = region.bounding_box();
       for (int k = 0; k < 3; ++k) {

@@ -130,6 +130,8 @@ struct ParticleBlock {
   double velocity_spread;      // m/s, half-width of the uniform random components
   double initial_size_ratio;   // diameters at t = 0 over the drawn ones
   double growth_time;          // s, to full size
+  // An earlier run directory, absolute: start from its last frame instead of inserting.
+  std::optional<std::string> restart_from;
   // Diameter ratio to full size at time t: initial_size_ratio, growing
   // linearly to 1 at growth_time.
   double size_ratio(double t) const;

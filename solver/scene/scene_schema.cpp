@@ -123,7 +123,9 @@ const std::vector<SectionSpec>& scene_sections()
        "Spheres inserted at t = 0 without overlap: sites of a face-centred cubic lattice whose spacing is the "
        "largest diameter (plus 0.1% clearance), filling `region`, are taken in an order shuffled with "
        "simulation.seed, and each gets a diameter drawn from `sizes`. Give either `count` or `mass`."},
-      {"particles.region", Presence::Required, false, "Where the particles are inserted: a box, or a cylinder or annulus about a vertical (z) axis."},
+      {"particles.region", Presence::Optional, false,
+       "Where the particles are inserted: a box, or a cylinder or annulus about a vertical (z) axis. Required "
+       "unless particles.restart_from gives the particles."},
       {"particles.sizes", Presence::Required, true,
        "The size distribution as one or more components, `[particles.sizes.NAME]`, mixed by mass fraction."},
       {"particles.sizes.*", Presence::Optional, false,
@@ -236,6 +238,12 @@ const std::vector<KeySpec>& scene_keys()
            "k/H, Archard's wear coefficient over the hardness of the mill material (not in the paper: assumed per "
            "scene; 0 turns wear off)."),
       required_string("particles.material", "Name of a table in [materials]."),
+      optional_string("particles.restart_from",
+                      "An earlier run directory (relative to the scene file's folder, or absolute): the particles start from its "
+                      "last complete frame (position, velocity, spin, diameter, material by name) instead of being inserted, "
+                      "e.g. a bed settled once and stirred at several speeds. count, mass and region are then not used, "
+                      "sizes must cover the saved diameters, initial_size_ratio must be 1. The run's time starts at 0 with "
+                      "every part at its angle 0, and the contacts' tangential springs start from zero."),
       optional_integer("particles.count", "-", closed(1, 1e8), "Number of spheres. Give this or mass."),
       optional_real("particles.mass", "kg", positive(), "Total mass of the spheres (paper: 8.93 kg water case). Give this or count."),
       vector3("particles.initial_velocity", "m/s", {0, 0, 0}, "Velocity every sphere starts with."),
