@@ -41,6 +41,9 @@ endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
+# Parallel Delaunay (PFEM remeshing) when TBB is there; sequential otherwise.
+find_package(TBB QUIET)
+include(CGAL_TBB_support)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(toml11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)

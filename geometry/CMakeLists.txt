@@ -1,5 +1,6 @@
 # Host shapes. CGAL stays inside this folder's .cpp files.
 add_library(millsim_geometry STATIC
+  alpha_mesh.cpp
   box_mesh.cpp
   hig5_mill.cpp
   library_versions.cpp
@@ -9,3 +10,6 @@ add_library(millsim_geometry STATIC
 )
 target_include_directories(millsim_geometry PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(millsim_geometry PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL millsim_warnings)
+if(TARGET CGAL::TBB_support)
+  target_link_libraries(millsim_geometry PRIVATE CGAL::TBB_support)
+endif()

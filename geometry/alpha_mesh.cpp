@@ -1,0 +1,135 @@
+#include "alpha_mesh.hpp"
+
+#include <CGAL/Delaunay_triangulation_3.h>
+#include <CGAL/Delaunay_triangulation_cell_base_3.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_cell_base_with_info_3.h>
+#include <CGAL/Triangulation_vertex_base_with_info_3.h>
+
+#include <Eigen/Geometry>
+
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace millsim::geometry {
+
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = Kernel::Point_3;
+
+// Vertices carry the node index; cells whether they passed the alpha test.
+template <class Concurrency>
+using Tds = CGAL::Triangulation_data_structure_3<
+    CGAL::Triangulation_vertex_base_with_info_3<int, Kernel>,
+    CGAL::Triangulation_cell_base_with_info_3<char, Kernel, CGAL::Delaunay_triangulation_cell_base_3<Kernel>>, Concurrency>;
+
+template <class Concurrency>
+using Delaunay = CGAL::Delaunay_triangulation_3<Kernel, Tds<Concurrency>>;
+
+template <class Concurrency>
+AlphaMesh filter(const std::vector<Eigen::Vector3d>& nodes, const std::vector<double>& spacing, double alpha,
+                 const std::vector<std::pair<Point, int>>& points)
+{
+  Delaunay<Concurrency> delaunay;
+  if constexpr (std::is_same_v<Concurrency, CGAL::Parallel_tag>) {
+    // The lock grid covers the nodes' bounding box, 50 cells a side (CGAL's
+    // suggestion for a few threads).
+    CGAL::Bbox_3 box;
+    for (const auto& p : points) box += p.first.bbox();
+    typename Delaunay<Concurrency>::Lock_data_structure locks(box, 50);
+    delaunay.set_lock_data_structure(&locks);
+    delaunay.insert(points.begin(), points.end());
+    delaunay.set_lock_data_structure(nullptr);
+  } else {
+    delaunay.insert(points.begin(), points.end());
+  }
+
+  AlphaMesh mesh;
+  mesh.on_boundary.assign(nodes.size(), 0);
+  mesh.in_fluid.assign(nodes.size(), 0);
+  mesh.delaunay_tetrahedra = static_cast<long long>(delaunay.number_of_finite_cells());
+
+  // Alpha test per finite cell: R² < (α·h)², h the mean spacing of its nodes.
+  for (auto c = delaunay.all_cells_begin(); c != delaunay.all_cells_end(); ++c) c->info() = 0;
+  for (auto c = delaunay.finite_cells_begin(); c != delaunay.finite_cells_end(); ++c) {
+    double h = 0;
+    for (int k = 0; k < 4; ++k) h += 0.25 * spacing[static_cast<std::size_t>(c->vertex(k)->info())];
+    const double r2 = CGAL::squared_radius(c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point(), c->vertex(3)->point());
+    c->info() = r2 < alpha * alpha * h * h;
+  }
+  for (auto c = delaunay.finite_cells_begin(); c != delaunay.finite_cells_end(); ++c) {
+    if (!c->info()) continue;
+    std::array<int, 4> t{c->vertex(0)->info(), c->vertex(1)->info(), c->vertex(2)->info(), c->vertex(3)->info()};
+    const auto& x = [&](int k) -> const Eigen::Vector3d& { return nodes[static_cast<std::size_t>(t[k])]; };
+    if ((x(1) - x(0)).cross(x(2) - x(0)).dot(x(3) - x(0)) < 0) std::swap(t[2], t[3]);
+    for (int node : t) mesh.in_fluid[static_cast<std::size_t>(node)] = 1;
+    mesh.tetrahedra.push_back(t);
+    // Faces whose neighbour across is not fluid, wound to face out of this cell.
+    for (int k = 0; k < 4; ++k) {
+      if (c->neighbor(k)->info()) continue;
+      std::array<int, 3> f{};
+      for (int j = 0, n = 0; j < 4; ++j)
+        if (j != k) f[n++] = c->vertex(j)->info();
+      const Eigen::Vector3d &a = nodes[static_cast<std::size_t>(f[0])], &b = nodes[static_cast<std::size_t>(f[1])],
+                            &d = nodes[static_cast<std::size_t>(f[2])];
+      const Eigen::Vector3d& opposite = nodes[static_cast<std::size_t>(c->vertex(k)->info())];
+      if ((b - a).cross(d - a).dot(opposite - a) > 0) std::swap(f[1], f[2]);
+      for (int node : f) mesh.on_boundary[static_cast<std::size_t>(node)] = 1;
+      mesh.boundary_faces.push_back(f);
+    }
+  }
+  return mesh;
+}
+
+}  // namespace
+
+bool parallel_delaunay_available()
+{
+#ifdef CGAL_LINKED_WITH_TBB
+  return true;
+#else
+  return false;
+#endif
+}
+
+AlphaMesh alpha_mesh(const std::vector<Eigen::Vector3d>& nodes, const std::vector<double>& spacing, double alpha, DelaunayThreads threads)
+{
+  if (spacing.size() != nodes.size())
+    throw std::invalid_argument("alpha_mesh: " + std::to_string(nodes.size()) + " nodes but " + std::to_string(spacing.size()) + " spacings");
+  if (!(alpha > 0)) throw std::invalid_argument("alpha_mesh: alpha must be positive");
+  for (double h : spacing)
+    if (!(h > 0)) throw std::invalid_argument("alpha_mesh: every node spacing must be positive");
+  std::vector<std::pair<Point, int>> points;
+  points.reserve(nodes.size());
+  for (std::size_t i = 0; i < nodes.size(); ++i) points.emplace_back(Point(nodes[i].x(), nodes[i].y(), nodes[i].z()), static_cast<int>(i));
+#ifdef CGAL_LINKED_WITH_TBB
+  if (threads == DelaunayThreads::all) return filter<CGAL::Parallel_tag>(nodes, spacing, alpha, points);
+#else
+  (void)threads;
+#endif
+  return filter<CGAL::Sequential_tag>(nodes, spacing, alpha, points);
+}
+
+double AlphaMesh::volume(const std::vector<Eigen::Vector3d>& nodes) const
+{
+  double v = 0;
+  for (const auto& t : tetrahedra) {
+    const Eigen::Vector3d& a = nodes[static_cast<std::size_t>(t[0])];
+    v += (nodes[static_cast<std::size_t>(t[1])] - a).cross(nodes[static_cast<std::size_t>(t[2])] - a).dot(nodes[static_cast<std::size_t>(t[3])] - a) / 6;
+  }
+  return v;
+}
+
+double AlphaMesh::boundary_area(const std::vector<Eigen::Vector3d>& nodes) const
+{
+  double area = 0;
+  for (const auto& f : boundary_faces) {
+    const Eigen::Vector3d& a = nodes[static_cast<std::size_t>(f[0])];
+    area += 0.5 * (nodes[static_cast<std::size_t>(f[1])] - a).cross(nodes[static_cast<std::size_t>(f[2])] - a).norm();
+  }
+  return area;
+}
+
+}  // namespace millsim::geometry
