@@ -1,0 +1,169 @@
+#include "pressure_poisson.hpp"
+
+#include "p1_tetrahedron.hpp"
+
+#include <Eigen/Sparse>
+#include <cholmod.h>
+
+#include <chrono>
+#include <stdexcept>
+#include <string>
+
+namespace millsim::pfem {
+
+struct PressurePoisson::Cholmod {
+  cholmod_common common;
+  cholmod_factor* factor = nullptr;
+  Cholmod() { cholmod_start(&common); }
+  ~Cholmod()
+  {
+    if (factor) cholmod_free_factor(&factor, &common);
+    cholmod_finish(&common);
+  }
+};
+
+namespace {
+
+// Whether every connected piece of the mesh has a held node; without one,
+// K of that piece is singular (p fixed only up to a constant). Told from the
+// connectivity, not from a pivot, which round-off can leave just positive.
+bool every_piece_is_held(std::size_t node_count, const std::vector<std::array<int, 4>>& tetrahedra, const std::vector<char>& held)
+{
+  std::vector<int> parent(node_count);
+  for (std::size_t i = 0; i < node_count; ++i) parent[i] = static_cast<int>(i);
+  auto root = [&](int i) {
+    while (parent[static_cast<std::size_t>(i)] != i) i = parent[static_cast<std::size_t>(i)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])];
+    return i;
+  };
+  for (const auto& t : tetrahedra)
+    for (int a = 1; a < 4; ++a) parent[static_cast<std::size_t>(root(t[a]))] = root(t[0]);
+  std::vector<char> piece_held(node_count, 0);
+  for (std::size_t i = 0; i < node_count; ++i)
+    if (held[i]) piece_held[static_cast<std::size_t>(root(static_cast<int>(i)))] = 1;
+  for (const auto& t : tetrahedra)
+    if (!piece_held[static_cast<std::size_t>(root(t[0]))]) return false;
+  return true;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point start)
+{
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+PressurePoisson::PressurePoisson() : cholmod_(std::make_unique<Cholmod>()) {}
+PressurePoisson::~PressurePoisson() = default;
+
+void PressurePoisson::assemble(const std::vector<Eigen::Vector3d>& nodes, const std::vector<std::array<int, 4>>& tetrahedra,
+                               const std::vector<char>& held_at_zero)
+{
+  if (held_at_zero.size() != nodes.size())
+    throw std::invalid_argument("PressurePoisson: " + std::to_string(nodes.size()) + " nodes but " + std::to_string(held_at_zero.size()) +
+                                " held flags");
+  if (!every_piece_is_held(nodes.size(), tetrahedra, held_at_zero))
+    throw std::runtime_error("PressurePoisson: the Laplacian is singular: a fluid region has no node held at p = 0 "
+                             "(no free surface, no outflow)");
+  auto start = std::chrono::steady_clock::now();
+  unknown_of_node_.assign(nodes.size(), -1);
+  unknown_node_.clear();
+  for (const auto& t : tetrahedra)
+    for (int a : t)
+      if (!held_at_zero[static_cast<std::size_t>(a)] && unknown_of_node_[static_cast<std::size_t>(a)] < 0) {
+        unknown_of_node_[static_cast<std::size_t>(a)] = static_cast<int>(unknown_node_.size());
+        unknown_node_.push_back(a);
+      }
+  const int n = unknowns();
+  if (n == 0) {  // every node held (or no mesh): p = 0, nothing to factorise
+    if (cholmod_->factor) cholmod_free_factor(&cholmod_->factor, &cholmod_->common);
+    pattern_outer_.clear();
+    pattern_inner_.clear();
+    timings_ = Timings{};
+    return;
+  }
+
+  // Upper triangle only (CHOLMOD reads a symmetric matrix from one half).
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(tetrahedra.size() * 10);
+  for (const auto& t : tetrahedra) {
+    const P1Tetrahedron e = p1_tetrahedron({nodes[static_cast<std::size_t>(t[0])], nodes[static_cast<std::size_t>(t[1])],
+                                            nodes[static_cast<std::size_t>(t[2])], nodes[static_cast<std::size_t>(t[3])]});
+    for (int a = 0; a < 4; ++a) {
+      const int row = unknown_of_node_[static_cast<std::size_t>(t[a])];
+      if (row < 0) continue;
+      for (int b = 0; b < 4; ++b) {
+        const int column = unknown_of_node_[static_cast<std::size_t>(t[b])];
+        if (column < row) continue;  // held nodes (−1) and the lower half
+        entries.emplace_back(row, column, e.volume * e.gradient.row(a).dot(e.gradient.row(b)));
+      }
+    }
+  }
+  Eigen::SparseMatrix<double, Eigen::ColMajor, int> k(n, n);
+  k.setFromTriplets(entries.begin(), entries.end());
+  k.makeCompressed();
+  timings_.assemble_s = seconds_since(start);
+
+  cholmod_sparse a{};
+  a.nrow = a.ncol = static_cast<std::size_t>(n);
+  a.nzmax = static_cast<std::size_t>(k.nonZeros());
+  a.p = k.outerIndexPtr();
+  a.i = k.innerIndexPtr();
+  a.x = k.valuePtr();
+  a.stype = 1;  // upper triangle
+  a.itype = CHOLMOD_INT;
+  a.xtype = CHOLMOD_REAL;
+  a.dtype = CHOLMOD_DOUBLE;
+  a.sorted = 1;
+  a.packed = 1;
+
+  cholmod_common& c = cholmod_->common;
+  const std::vector<int> outer(k.outerIndexPtr(), k.outerIndexPtr() + n + 1);
+  const std::vector<int> inner(k.innerIndexPtr(), k.innerIndexPtr() + k.nonZeros());
+  start = std::chrono::steady_clock::now();
+  if (!cholmod_->factor || outer != pattern_outer_ || inner != pattern_inner_) {
+    if (cholmod_->factor) cholmod_free_factor(&cholmod_->factor, &c);
+    cholmod_->factor = cholmod_analyze(&a, &c);
+    if (!cholmod_->factor) throw std::runtime_error("PressurePoisson: CHOLMOD analysis failed (status " + std::to_string(c.status) + ")");
+    pattern_outer_ = outer;
+    pattern_inner_ = inner;
+    ++analyses_;
+  }
+  timings_.analyse_s = seconds_since(start);
+  start = std::chrono::steady_clock::now();
+  cholmod_factorize(&a, cholmod_->factor, &c);
+  timings_.factorise_s = seconds_since(start);
+  if (c.status == CHOLMOD_NOT_POSDEF)
+    throw std::runtime_error("PressurePoisson: the Laplacian is not positive definite at column " + std::to_string(cholmod_->factor->minor) +
+                             " (degenerate tetrahedra?)");
+  if (c.status < CHOLMOD_OK) throw std::runtime_error("PressurePoisson: CHOLMOD factorisation failed (status " + std::to_string(c.status) + ")");
+}
+
+std::vector<double> PressurePoisson::solve(const std::vector<double>& rhs) const
+{
+  if (rhs.size() != unknown_of_node_.size())
+    throw std::invalid_argument("PressurePoisson::solve: " + std::to_string(rhs.size()) + " values for " +
+                                std::to_string(unknown_of_node_.size()) + " nodes");
+  if (unknown_node_.empty()) return std::vector<double>(rhs.size(), 0.0);
+  const auto start = std::chrono::steady_clock::now();
+  cholmod_common& c = cholmod_->common;
+  std::vector<double> b(unknown_node_.size());
+  for (std::size_t u = 0; u < b.size(); ++u) b[u] = rhs[static_cast<std::size_t>(unknown_node_[u])];
+  cholmod_dense bd{};
+  bd.nrow = b.size();
+  bd.ncol = 1;
+  bd.nzmax = b.size();
+  bd.d = b.size();
+  bd.x = b.data();
+  bd.xtype = CHOLMOD_REAL;
+  bd.dtype = CHOLMOD_DOUBLE;
+  cholmod_dense* x = cholmod_solve(CHOLMOD_A, cholmod_->factor, &bd, &c);
+  if (!x) throw std::runtime_error("PressurePoisson: CHOLMOD solve failed (status " + std::to_string(c.status) + ")");
+  std::vector<double> p(rhs.size(), 0.0);
+  const double* values = static_cast<const double*>(x->x);
+  for (std::size_t u = 0; u < b.size(); ++u) p[static_cast<std::size_t>(unknown_node_[u])] = values[u];
+  cholmod_free_dense(&x, &c);
+  timings_.solve_s = seconds_since(start);
+  return p;
+}
+
+}  // namespace millsim::pfem

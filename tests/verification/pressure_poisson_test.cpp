@@ -1,0 +1,129 @@
+// The P1 tetrahedron and the pressure Poisson solve of the PFEM
+// (solver/pfem): shape-function gradients against their closed form, and the
+// Laplacian solve against a manufactured solution with its second-order
+// convergence (VALIDATION.md's flows build on this solve).
+
+#include "geometry/alpha_mesh.hpp"
+#include "solver/pfem/p1_tetrahedron.hpp"
+#include "solver/pfem/pressure_poisson.hpp"
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+namespace millsim::pfem {
+namespace {
+
+TEST(P1Tetrahedron, ReferenceTetrahedronAndLinearFields)
+{
+  const P1Tetrahedron unit = p1_tetrahedron({Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, 0, 1)});
+  EXPECT_DOUBLE_EQ(unit.volume, 1.0 / 6);
+  EXPECT_TRUE(unit.gradient.row(0).isApprox(Eigen::RowVector3d(-1, -1, -1)));
+  EXPECT_TRUE(unit.gradient.row(1).isApprox(Eigen::RowVector3d(1, 0, 0)));
+  // Any tetrahedron: Σ_a f(x_a)·∇N_a is the gradient of a linear f exactly,
+  // and V = |(x1 − x0)·((x2 − x0) × (x3 − x0))|/6.
+  std::mt19937_64 random(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::array<Eigen::Vector3d, 4> x;
+    for (auto& p : x) p = Eigen::Vector3d(u(random), u(random), u(random));
+    if ((x[1] - x[0]).dot((x[2] - x[0]).cross(x[3] - x[0])) < 0) std::swap(x[2], x[3]);
+    const P1Tetrahedron t = p1_tetrahedron(x);
+    const Eigen::Vector3d g(0.3, -1.7, 2.2);
+    Eigen::RowVector3d reproduced = Eigen::RowVector3d::Zero();
+    for (int a = 0; a < 4; ++a) reproduced += (g.dot(x[a]) + 5.0) * t.gradient.row(a);
+    // Round-off of inverting J: 1e-9 even for the flattest of 20 random tetrahedra.
+    EXPECT_LT((reproduced.transpose() - g).norm(), 1e-9 * g.norm()) << trial;
+    EXPECT_NEAR(t.volume, (x[1] - x[0]).dot((x[2] - x[0]).cross(x[3] - x[0])) / 6, 1e-14);
+  }
+}
+
+struct CubeMesh {
+  std::vector<Eigen::Vector3d> nodes;
+  geometry::AlphaMesh mesh;
+};
+
+// The unit cube as a lattice of n × n × n nodes.
+CubeMesh unit_cube(int n)
+{
+  CubeMesh c;
+  const double h = 1.0 / (n - 1);
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) c.nodes.push_back(h * Eigen::Vector3d(i, j, k));
+  c.mesh = geometry::alpha_mesh(c.nodes, std::vector<double>(c.nodes.size(), h), 1.2);
+  return c;
+}
+
+// −∇²p = 3π²·p for p = sin πx · sin πy · sin πz, which vanishes on the cube's
+// faces: the load Σ_e ∫ f N_a with f interpolated (consistent mass, V/20·(1 + δ_ab)).
+double max_error(int n)
+{
+  const CubeMesh c = unit_cube(n);
+  auto exact = [](const Eigen::Vector3d& x) { return std::sin(M_PI * x.x()) * std::sin(M_PI * x.y()) * std::sin(M_PI * x.z()); };
+  std::vector<double> load(c.nodes.size(), 0.0);
+  for (const auto& t : c.mesh.tetrahedra) {
+    const double volume = p1_tetrahedron({c.nodes[t[0]], c.nodes[t[1]], c.nodes[t[2]], c.nodes[t[3]]}).volume;
+    for (int a = 0; a < 4; ++a)
+      for (int b = 0; b < 4; ++b) load[t[a]] += volume / 20 * (a == b ? 2 : 1) * 3 * M_PI * M_PI * exact(c.nodes[t[b]]);
+  }
+  PressurePoisson poisson;
+  poisson.assemble(c.nodes, c.mesh.tetrahedra, c.mesh.on_boundary);
+  const std::vector<double> p = poisson.solve(load);
+  double error = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) error = std::max(error, std::abs(p[i] - exact(c.nodes[i])));
+  return error;
+}
+
+TEST(PressurePoisson, ManufacturedSolutionConvergesAtSecondOrder)
+{
+  const double coarse = max_error(9), fine = max_error(17);  // h = 1/8, 1/16
+  std::printf("max nodal error: %.4g at h = 1/8, %.4g at h = 1/16, ratio %.3f\n", coarse, fine, coarse / fine);
+  // P1 converges at O(h²): halving h divides the error by 4; 3.5–4.5 allows
+  // for the higher-order terms at these resolutions.
+  EXPECT_GT(coarse / fine, 3.5) << coarse << " " << fine;
+  EXPECT_LT(coarse / fine, 4.5) << coarse << " " << fine;
+  // A coarse bound on the size (max |p| = 1): a wrong scale of the stiffness
+  // or of the load would give errors of order 1, not a few percent.
+  EXPECT_LT(fine, 0.05);
+}
+
+TEST(PressurePoisson, AnalysisIsKeptWhileThePatternIsAndTheRefactorisationIsRight)
+{
+  CubeMesh c = unit_cube(7);
+  std::vector<double> load(c.nodes.size(), 1.0);
+  PressurePoisson poisson;
+  poisson.assemble(c.nodes, c.mesh.tetrahedra, c.mesh.on_boundary);
+  const std::vector<double> before = poisson.solve(load);
+  // Stretching every coordinate by s scales K by s (V by s³, ∇N by 1/s): p by 1/s.
+  const double s = 1.3;
+  for (auto& x : c.nodes) x *= s;
+  poisson.assemble(c.nodes, c.mesh.tetrahedra, c.mesh.on_boundary);
+  EXPECT_EQ(poisson.analyses(), 1);
+  const std::vector<double> after = poisson.solve(load);
+  for (std::size_t i = 0; i < before.size(); ++i) EXPECT_NEAR(after[i], before[i] / s, 1e-12 * std::abs(before[i]) + 1e-15) << i;
+  // Another set of held nodes: another pattern, analysed again.
+  std::vector<char> held = c.mesh.on_boundary;
+  held[c.nodes.size() / 2] = 1;
+  poisson.assemble(c.nodes, c.mesh.tetrahedra, held);
+  EXPECT_EQ(poisson.analyses(), 2);
+  EXPECT_EQ(poisson.solve(load)[c.nodes.size() / 2], 0.0);
+}
+
+TEST(PressurePoisson, FluidWithoutAHeldNodeIsRefusedAsSingular)
+{
+  const CubeMesh c = unit_cube(4);
+  PressurePoisson poisson;
+  try {
+    poisson.assemble(c.nodes, c.mesh.tetrahedra, std::vector<char>(c.nodes.size(), 0));
+    FAIL() << "a pure Neumann Laplacian was factorised";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("singular"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace millsim::pfem
