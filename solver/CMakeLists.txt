@@ -10,6 +10,7 @@ add_library(millsim_solver STATIC
   dem/insertion.cpp
   dem/mesh_parts.cpp
   dem/saved_bed.cpp
+  pfem/fractional_step.cpp
   pfem/pressure_poisson.cpp
   errors.cpp
   io/atomic_file.cpp
