@@ -5,6 +5,7 @@
 // balance: the drive's work against the work absorbed by the contacts plus
 // the change of the media's kinetic and potential energy.
 
+#include <cmath>
 #include <cstddef>
 
 namespace millsim::run {
@@ -25,6 +26,13 @@ public:
   struct Balance {
     double drive_work, absorbed_work, energy_change;
     double relative_error() const { return drive_work != 0 ? (absorbed_work + energy_change - drive_work) / drive_work : 0.0; }
+    // The media's energy change over the drive work. A window's mean power
+    // stands for the steady state only when this is small: otherwise part of
+    // the drive work went into spinning up the bed (or the bed's settling
+    // paid for part of the dissipation).
+    double energy_change_ratio() const { return drive_work != 0 ? energy_change / drive_work : 0.0; }
+    static constexpr double steady_ratio = 0.05;  // |ratio| at most this: "steady"
+    bool steady() const { return std::abs(energy_change_ratio()) <= steady_ratio; }
   };
   Balance balance(double energy_at_end) const { return {drive_work_, absorbed_work_, energy_at_end - energy_start_}; }
 

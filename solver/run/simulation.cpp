@@ -111,6 +111,9 @@ public:
         power_.emplace(scene_.power_window_start);
         dem_->update_contact_search(world_.particles, 0, 0.0);
         dem_->compute_forces(world_.particles, dt_, 0, 0.0);
+        // A window open from the start balances against the energy at t = 0
+        // (advance() records it when the window opens during the run).
+        if (power_->window_open(0.0)) power_->set_energy_at_start(media_energy());
         report_insertion();
       }
       prepare_directory(options_.output_directory);
@@ -137,6 +140,14 @@ public:
     progress.finish(total_steps_ * dt_, total_steps_);
     write_summary("completed", nullptr);
     if (options_.show_progress) timers_.print_table(log_, wall_time());
+    if (power_ && !world_.meshes.parts.empty()) {
+      const PowerMeter::Balance b = power_->balance(media_energy());
+      if (!b.steady())
+        log_ << "millsim: warning: the power window [" << scene_.power_window_start << ", " << scene_.end_time
+             << "] s is not steady: the media's energy changed by " << 100 * b.energy_change_ratio()
+             << "% of the drive work (more than " << 100 * PowerMeter::Balance::steady_ratio
+             << "%); settle longer (mill.start_time) or start the window later (power.window_start)\n";
+    }
     return {total_steps_, total_steps_ * dt_, wall_time()};
   }
 
@@ -301,7 +312,9 @@ private:
       s["energy_balance"] = {{"drive_work_J", b.drive_work},
                              {"contact_work_J", b.absorbed_work},
                              {"media_energy_change_J", b.energy_change},
-                             {"relative_error", b.relative_error()}};
+                             {"relative_error", b.relative_error()},
+                             {"media_energy_change_ratio", b.energy_change_ratio()},
+                             {"window_steady", b.steady()}};
     }
     const std::vector<double> wear = dem_->wear_depth();
     nlohmann::ordered_json parts = nlohmann::ordered_json::object();

@@ -57,6 +57,24 @@ TEST(MillRun, EnergyBalanceTorquePowerAndWear)
         << part;
 }
 
+TEST(MillRun, WindowWhileTheBedStillFallsIsReportedUnsteady)
+{
+  // small_mill inserts its beads over the whole chamber height: in
+  // [0, 0.04] s they are still falling, and the potential energy they give up
+  // dwarfs the drive's work during the ramp (which only starts at 0.02 s).
+  const auto dir = scratch_directory("mill_unsteady") / "run";
+  const ProcessResult r = run_millsim({"run", small_mill().string(), "--out", dir.string(), "--quiet", "--set", "simulation.end_time=0.04",
+                                       "--set", "power.window_start=0"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto balance = nlohmann::json::parse(slurp(dir / "summary.json")).at("energy_balance");
+  EXPECT_FALSE(balance.at("window_steady").get<bool>());
+  EXPECT_LT(balance.at("media_energy_change_ratio").get<double>(), -0.05);
+  EXPECT_NE(r.err.find("is not steady"), std::string::npos) << r.err;
+  // The balance still closes (the 2%): a window open from t = 0 counts
+  // from the energy at t = 0.
+  EXPECT_NEAR(balance.at("relative_error").get<double>(), 0.0, 0.02);
+}
+
 TEST(MillRun, BadMillInputIsRefusedWithTheKeyNamed)
 {
   const ProcessResult wide = run_millsim({"check", small_mill().string(), "--set", "mill.disc_diameter=0.06"});
