@@ -8,6 +8,11 @@
 
 #include <Eigen/Geometry>
 
+#ifdef CGAL_LINKED_WITH_TBB
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#endif
+
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -51,18 +56,38 @@ AlphaMesh filter(const std::vector<Eigen::Vector3d>& nodes, const std::vector<do
   mesh.in_fluid.assign(nodes.size(), 0);
   mesh.delaunay_tetrahedra = static_cast<long long>(delaunay.number_of_finite_cells());
 
-  // Alpha test per finite cell: R² < (α·h)², h the mean spacing of its nodes.
-  for (auto c = delaunay.all_cells_begin(); c != delaunay.all_cells_end(); ++c) c->info() = 0;
-  for (auto c = delaunay.finite_cells_begin(); c != delaunay.finite_cells_end(); ++c) {
-    double h = 0;
-    for (int k = 0; k < 4; ++k) h += 0.25 * spacing[static_cast<std::size_t>(c->vertex(k)->info())];
-    const double r2 = CGAL::squared_radius(c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point(), c->vertex(3)->point());
-    c->info() = r2 < alpha * alpha * h * h;
+  // Alpha test per finite cell: R² < (α·h)², h the mean spacing of its nodes;
+  // on every thread with the parallel triangulation (each cell writes only
+  // its own flag).
+  using Cell = typename Delaunay<Concurrency>::Cell_handle;
+  std::vector<Cell> cells;
+  cells.reserve(delaunay.number_of_finite_cells());
+  for (auto c = delaunay.all_cells_begin(); c != delaunay.all_cells_end(); ++c) {
+    c->info() = 0;
+    if (!delaunay.is_infinite(c)) cells.push_back(c);
   }
-  for (auto c = delaunay.finite_cells_begin(); c != delaunay.finite_cells_end(); ++c) {
+  auto test = [&](std::size_t first, std::size_t last) {
+    for (std::size_t k = first; k < last; ++k) {
+      const Cell& c = cells[k];
+      double h = 0;
+      for (int v = 0; v < 4; ++v) h += 0.25 * spacing[static_cast<std::size_t>(c->vertex(v)->info())];
+      const double r2 = CGAL::squared_radius(c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point(), c->vertex(3)->point());
+      c->info() = r2 < alpha * alpha * h * h;
+    }
+  };
+#ifdef CGAL_LINKED_WITH_TBB
+  if constexpr (std::is_same_v<Concurrency, CGAL::Parallel_tag>)
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells.size()),
+                      [&](const tbb::blocked_range<std::size_t>& r) { test(r.begin(), r.end()); });
+  else
+#endif
+    test(0, cells.size());
+
+  mesh.tetrahedra.reserve(cells.size());
+  for (const Cell& c : cells) {
     if (!c->info()) continue;
     std::array<int, 4> t{c->vertex(0)->info(), c->vertex(1)->info(), c->vertex(2)->info(), c->vertex(3)->info()};
-    const auto& x = [&](int k) -> const Eigen::Vector3d& { return nodes[static_cast<std::size_t>(t[k])]; };
+    auto x = [&](int k) -> const Eigen::Vector3d& { return nodes[static_cast<std::size_t>(t[k])]; };
     if ((x(1) - x(0)).cross(x(2) - x(0)).dot(x(3) - x(0)) < 0) std::swap(t[2], t[3]);
     for (int node : t) mesh.in_fluid[static_cast<std::size_t>(node)] = 1;
     mesh.tetrahedra.push_back(t);
