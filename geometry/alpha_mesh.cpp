@@ -34,7 +34,7 @@ template <class Concurrency>
 using Delaunay = CGAL::Delaunay_triangulation_3<Kernel, Tds<Concurrency>>;
 
 template <class Concurrency>
-AlphaMesh filter(const std::vector<Eigen::Vector3d>& nodes, const std::vector<double>& spacing, double alpha,
+AlphaMesh triangulate_and_filter(const std::vector<Eigen::Vector3d>& nodes, const std::vector<double>& spacing, double alpha,
                  const std::vector<std::pair<Point, int>>& points)
 {
   Delaunay<Concurrency> delaunay;
@@ -130,11 +130,11 @@ AlphaMesh alpha_mesh(const std::vector<Eigen::Vector3d>& nodes, const std::vecto
   points.reserve(nodes.size());
   for (std::size_t i = 0; i < nodes.size(); ++i) points.emplace_back(Point(nodes[i].x(), nodes[i].y(), nodes[i].z()), static_cast<int>(i));
 #ifdef CGAL_LINKED_WITH_TBB
-  if (threads == DelaunayThreads::all) return filter<CGAL::Parallel_tag>(nodes, spacing, alpha, points);
+  if (threads == DelaunayThreads::all) return triangulate_and_filter<CGAL::Parallel_tag>(nodes, spacing, alpha, points);
 #else
   (void)threads;
 #endif
-  return filter<CGAL::Sequential_tag>(nodes, spacing, alpha, points);
+  return triangulate_and_filter<CGAL::Sequential_tag>(nodes, spacing, alpha, points);
 }
 
 double AlphaMesh::volume(const std::vector<Eigen::Vector3d>& nodes) const

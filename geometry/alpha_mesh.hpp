@@ -35,9 +35,11 @@ struct AlphaMesh {
 enum class DelaunayThreads { one, all };
 
 // nodes: m; spacing: per node, m (all > 0); alpha: > 0 (PFEM practice: 1.2–1.5
-// in 3D). Of nodes at the same position one is meshed, the others are free. Throws std::invalid_argument for sizes that do not match or a
-// non-positive spacing or alpha. DelaunayThreads::all builds the triangulation
-// with CGAL's parallel (TBB) insertion where this build has it.
+// in 3D). Of nodes at the same position one is meshed, the others are free.
+// Throws std::invalid_argument for sizes that do not match or a non-positive
+// spacing or alpha. DelaunayThreads::all builds the triangulation with CGAL's
+// parallel (TBB) insertion, and runs the alpha test on every thread, where
+// this build has TBB.
 AlphaMesh alpha_mesh(const std::vector<Eigen::Vector3d>& nodes, const std::vector<double>& spacing, double alpha,
                      DelaunayThreads threads = DelaunayThreads::one);
 

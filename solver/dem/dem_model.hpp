@@ -42,7 +42,6 @@ public:
   void compute_particle_forces(ParticleState& state, Real dt);
   void compute_mesh_forces(ParticleState& state, Real dt, double time);
   void check_overlaps(const ParticleState& state, long long step, double time) const;
-  bool has_meshes() const { return !rotations_.empty(); }
 
   const ContactSummary& last_particle_contacts() const { return particles_; }
   const ContactSummary& last_wall_contacts() const { return walls_; }

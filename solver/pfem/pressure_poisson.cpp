@@ -5,6 +5,7 @@
 #include <Eigen/Sparse>
 #include <cholmod.h>
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 #include <string>
@@ -117,15 +118,18 @@ void PressurePoisson::assemble(const std::vector<Eigen::Vector3d>& nodes, const 
   a.packed = 1;
 
   cholmod_common& c = cholmod_->common;
-  const std::vector<int> outer(k.outerIndexPtr(), k.outerIndexPtr() + n + 1);
-  const std::vector<int> inner(k.innerIndexPtr(), k.innerIndexPtr() + k.nonZeros());
   start = std::chrono::steady_clock::now();
-  if (!cholmod_->factor || outer != pattern_outer_ || inner != pattern_inner_) {
+  // Compared in place; copied only when it changed (a remesh).
+  const bool same_pattern = cholmod_->factor && pattern_outer_.size() == static_cast<std::size_t>(n) + 1 &&
+                            pattern_inner_.size() == static_cast<std::size_t>(k.nonZeros()) &&
+                            std::equal(pattern_outer_.begin(), pattern_outer_.end(), k.outerIndexPtr()) &&
+                            std::equal(pattern_inner_.begin(), pattern_inner_.end(), k.innerIndexPtr());
+  if (!same_pattern) {
     if (cholmod_->factor) cholmod_free_factor(&cholmod_->factor, &c);
     cholmod_->factor = cholmod_analyze(&a, &c);
     if (!cholmod_->factor) throw std::runtime_error("PressurePoisson: CHOLMOD analysis failed (status " + std::to_string(c.status) + ")");
-    pattern_outer_ = outer;
-    pattern_inner_ = inner;
+    pattern_outer_.assign(k.outerIndexPtr(), k.outerIndexPtr() + n + 1);
+    pattern_inner_.assign(k.innerIndexPtr(), k.innerIndexPtr() + k.nonZeros());
     ++analyses_;
   }
   timings_.analyse_s = seconds_since(start);

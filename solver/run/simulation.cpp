@@ -187,7 +187,7 @@ private:
         dem_->compute_particle_forces(world_.particles, dt_);
       }
       // Mesh contacts (and the drive's power) timed apart when there are any.
-      auto timer = timers_.measure(dem_->has_meshes() ? "mesh contacts" : "contact forces");
+      auto timer = timers_.measure(world_.meshes.parts.empty() ? "contact forces" : "mesh contacts");
       dem_->compute_mesh_forces(world_.particles, dt_, step * dt_);
       dem_->check_overlaps(world_.particles, step, step * dt_);
       if (!world_.meshes.parts.empty()) {

@@ -328,8 +328,7 @@ private:
       fail("particles.growth_time", "expected a positive time when particles.initial_size_ratio is below 1");
 
     Region& region = block.region;
-    const bool inserted = !r.has("particles.restart_from");
-    if (inserted && !r.sections.count("particles.region"))
+    if (!r.has("particles.restart_from") && !r.sections.count("particles.region"))
       issues_.push_back({r.file, 0, "particles.region", "", "expected a table [particles.region] (or particles.restart_from)"});
     region.cylinder = r.has("particles.region.shape") && r.text("particles.region.shape") == "cylinder";
     if (!r.sections.count("particles.region")) {
