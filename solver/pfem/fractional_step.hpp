@@ -1,62 +1,126 @@
 #pragma once
 // One step of the PFEM fluid (paper Sec. 3.2, Eq. 9–10) on a fixed mesh of
 // the current nodes: the incremental fractional step (pressure correction of
-// Goda 1979 / van Kan 1986) in Lagrangian form (the nodes move with the
-// fluid, so there is no convective term):
+// Goda 1979 / van Kan 1986) in ALE form. Nodes move with the fluid
+// (Lagrangian, no convective term) unless marked fixed (Eulerian: channels,
+// inflow and outflow sections), where the convective velocity c = u − u_mesh
+// = u brings in the convective term of Eq. 10:
 //
-//   1. predictor   ρ·M_L·(u* − uⁿ)/Δt = −μ·K·uⁿ − ∫N_a ∇pⁿ dV + M_L·(ρ·g + f)   (explicit viscosity)
-//   2. pressure    K·δp = −(ρ/Δt)·∫N_a ∇·u* dV,  δp = 0 at free-surface nodes;  pⁿ⁺¹ = pⁿ + δp
+//   1. predictor   ρ·M_L·(u* − uⁿ)/Δt = −∫∇N_a·σ'(uⁿ) dV − ρ·∫N_a (c·∇)uⁿ dV − ∫N_a ∇pⁿ dV + M_L·(ρ·g + f)
+//   2. pressure    K·δp = −(ρ/Δt)·∫N_a ∇·u* dV,  δp = 0 where p is held;  pⁿ⁺¹ = pⁿ + δp
 //   3. correction  uⁿ⁺¹ = u* − (Δt/ρ)·M_L⁻¹·∫N_a ∇δp dV
-//   4. motion      xⁿ⁺¹ = xⁿ + Δt·uⁿ⁺¹
+//   4. motion      xⁿ⁺¹ = xⁿ + Δt·uⁿ⁺¹ (nodes not fixed)
+//
+// with σ' = μ(γ̇)·(∇u + ∇uᵀ) the viscous stress, μ per tetrahedron from its
+// shear rate γ̇ = √(2·D:D) (paper Eq. 13 for the Cross slurry), explicit; K
+// the P1 Laplacian; M_L the lumped mass (V/4 per node and tetrahedron); the
+// convective term with the consistent P1 mass (∫N_a N_b = V·(1 + δ_ab)/20)
+// and the element's constant ∇u, unstabilised Galerkin (see docs/pfem.md).
 //
 // Carrying pⁿ in the predictor keeps a fluid at rest exactly at rest once p
 // is hydrostatic (the non-incremental scheme, pressure from zero each step,
-// leaves an O(Δt) splitting error in both p and u near no-slip walls).
-// with K the P1 Laplacian, M_L the lumped mass (V/4 per node and
-// tetrahedron) and μ·∇²u for the viscous term (constant viscosity). Wall
-// nodes carry the wall's velocity (no slip), which also makes ∂p/∂n = 0
-// there the right pressure condition. The mismatch of K and the discrete
-// div·grad stabilises the equal-order P1 pair by an amount that shrinks with
-// Δt; finite-calculus stabilisation comes with the full solver.
+// leaves an O(Δt) splitting error in both p and u near no-slip walls). The
+// equal-order P1 pair is stabilised by orthogonal sub-scales in the pressure
+// equation (see fractional_step.cpp): the incremental scheme's own
+// stabilisation (K against the discrete div·grad) vanishes at steady state.
+//
+// Boundaries, per node:
+//   wall     the velocity is prescribed (no slip: the wall's velocity; an
+//            inflow patch: the inflow velocity); ∂p/∂n natural.
+//   slip     free slip on a wall of the given normal: u·n = 0, tangential
+//            traction free; ∂p/∂n natural.
+//   outflow  p = 0 held, and the do-nothing condition μ·∂u/∂n − p·n = 0 on
+//            its faces (the boundary term ∫N_a μ·(∇u)ᵀ·n dA is added, so that
+//            a fully developed flow leaves unchanged).
+//   free surface: the alpha shape's boundary nodes that are none of these;
+//            p = 0 held, traction free.
 // Nodes in no tetrahedron (spray, droplets) fly freely under gravity.
 
+#include "fluid.hpp"
+#include "p1_tetrahedron.hpp"
 #include "pressure_poisson.hpp"
 
 #include "geometry/alpha_mesh.hpp"
 
 #include <Eigen/Core>
 
+#include <algorithm>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace millsim::pfem {
 
 struct FluidNodes {
-  std::vector<Eigen::Vector3d> position;      // m
-  std::vector<Eigen::Vector3d> velocity;      // m/s
-  std::vector<double> pressure;               // Pa (carried between steps; empty: in balance with the body forces)
-  std::vector<char> wall;                     // 1: on a no-slip wall
+  std::vector<Eigen::Vector3d> position;       // m
+  std::vector<Eigen::Vector3d> velocity;       // m/s
+  std::vector<double> pressure;                // Pa (carried between steps; empty: in balance with the body forces)
+  std::vector<char> wall;                      // 1: the velocity is prescribed (no-slip wall, inflow)
   std::vector<Eigen::Vector3d> wall_velocity;  // m/s, of wall nodes (empty: walls at rest)
   std::vector<Eigen::Vector3d> volume_force;   // N/m³ on the fluid (e.g. the beads' drag reaction; empty: none)
+  std::vector<char> fixed;                     // 1: the node stays in place (Eulerian); empty: all move with the fluid
+  std::vector<Eigen::Vector3d> slip_normal;    // unit normal of a free-slip wall (zero: none); empty: none
+  std::vector<char> outflow;                   // 1: p = 0 held, do-nothing faces; empty: none
   std::size_t size() const { return position.size(); }
 };
 
-struct NewtonianFluid {
-  double density;    // kg/m³
-  double viscosity;  // Pa·s
+struct FluidStepReport {
+  double max_speed = 0;                  // m/s, after the step
+  double max_shear_rate = 0;             // 1/s, of uⁿ over the tetrahedra
+  double min_viscosity = 0, max_viscosity = 0;  // Pa·s, over the tetrahedra
+  // Stability limits of the explicit terms for this step's state (the step
+  // is stable below both; see stable_step()):
+  //   viscous: Δt ≤ 1/max_a R_a with R_a = Σ_e μ_e·V_e·Σ_b |∇N_a·∇N_b| / (ρ·m_a),
+  //            a Gershgorin bound on M_L⁻¹K (forward Euler needs Δt ≤ 2/λ_max,
+  //            and the stress form's λ is at most twice the Laplacian's)
+  //   convective: Δt ≤ h_e/max|u| per tetrahedron (a node moves less than the
+  //            smallest altitude h_e = 1/max_a |∇N_a|), and on Eulerian
+  //            tetrahedra also Δt ≤ 2·ν_e/|c|² (forward Euler, Galerkin convection)
+  double viscous_limit_s = 0, convective_limit_s = 0;
+  double assemble_s = 0, factorise_s = 0, solve_s = 0;
+  double stable_step() const { return std::min(viscous_limit_s, convective_limit_s); }
 };
 
-struct FluidStepReport {
-  double max_speed = 0;           // m/s, after the step
-  double assemble_s = 0, factorise_s = 0, solve_s = 0;
+// A step that produced a non-finite velocity or pressure.
+class FluidDivergence : public std::runtime_error {
+public:
+  FluidDivergence(std::size_t node, const std::string& cause);
+  std::size_t node() const { return node_; }
+
+private:
+  std::size_t node_;
 };
 
 class FractionalStep {
 public:
-  FluidStepReport advance(FluidNodes& nodes, const geometry::AlphaMesh& mesh, const NewtonianFluid& fluid, const Eigen::Vector3d& gravity,
-                          double dt);
+  // Throws std::invalid_argument for per-node arrays of the wrong size,
+  // FluidDivergence when the step leaves a non-finite value.
+  FluidStepReport advance(FluidNodes& nodes, const geometry::AlphaMesh& mesh, const Fluid& fluid, const Eigen::Vector3d& gravity, double dt);
+
+  // The stability limits (and shear rates and viscosities) of the state as
+  // it is, without stepping: what to choose the first step by.
+  FluidStepReport limits(const FluidNodes& nodes, const geometry::AlphaMesh& mesh, const Fluid& fluid);
 
 private:
+  void check_sizes(const FluidNodes& nodes, const geometry::AlphaMesh& mesh) const;
+  void compute_elements(const FluidNodes& nodes, const geometry::AlphaMesh& mesh);
+  // The explicit forces of the predictor (viscous, convective, do-nothing
+  // outflow faces) into forces_, the lumped mass and the limits into report.
+  void explicit_terms(const FluidNodes& nodes, const geometry::AlphaMesh& mesh, const Fluid& fluid, FluidStepReport& report);
+  void nodal_pressure_forces(const std::vector<std::array<int, 4>>& tetrahedra, const std::vector<double>& p);
+
   PressurePoisson poisson_;  // keeps its symbolic analysis between steps on one mesh
+  // Scratch, kept between steps so that a step allocates nothing once sized.
+  std::vector<P1Tetrahedron> elements_;
+  std::vector<char> held_;
+  std::vector<double> lumped_, rhs_, gershgorin_;
+  std::vector<double> viscosity_, convective_speed_, weights_;  // per tetrahedron
+  std::vector<Eigen::Vector3d> forces_, pressure_forces_, predicted_, projection_;
 };
+
+// Volumetric flow rate (m³/s) out through the boundary faces whose three
+// nodes are all flagged (P1: the face's mean velocity times its outward
+// area vector); negative for inflow.
+double boundary_flow_rate(const FluidNodes& nodes, const geometry::AlphaMesh& mesh, const std::vector<char>& flagged);
 
 }  // namespace millsim::pfem

@@ -57,8 +57,11 @@ PressurePoisson::PressurePoisson() : cholmod_(std::make_unique<Cholmod>()) {}
 PressurePoisson::~PressurePoisson() = default;
 
 void PressurePoisson::assemble(const std::vector<Eigen::Vector3d>& nodes, const std::vector<std::array<int, 4>>& tetrahedra,
-                               const std::vector<char>& held_at_zero)
+                               const std::vector<char>& held_at_zero, const std::vector<double>& weights)
 {
+  if (!weights.empty() && weights.size() != tetrahedra.size())
+    throw std::invalid_argument("PressurePoisson: " + std::to_string(tetrahedra.size()) + " tetrahedra but " + std::to_string(weights.size()) +
+                                " weights");
   if (held_at_zero.size() != nodes.size())
     throw std::invalid_argument("PressurePoisson: " + std::to_string(nodes.size()) + " nodes but " + std::to_string(held_at_zero.size()) +
                                 " held flags");
@@ -66,6 +69,11 @@ void PressurePoisson::assemble(const std::vector<Eigen::Vector3d>& nodes, const 
     throw std::runtime_error("PressurePoisson: the Laplacian is singular: a fluid region has no node held at p = 0 "
                              "(no free surface, no outflow)");
   auto start = std::chrono::steady_clock::now();
+  if (cholmod_->factor && nodes == factorised_nodes_ && tetrahedra == factorised_tetrahedra_ && held_at_zero == factorised_held_ &&
+      weights == factorised_weights_) {
+    timings_ = Timings{};  // the same matrix: the factor stands
+    return;
+  }
   unknown_of_node_.assign(nodes.size(), -1);
   unknown_node_.clear();
   for (const auto& t : tetrahedra)
@@ -86,7 +94,9 @@ void PressurePoisson::assemble(const std::vector<Eigen::Vector3d>& nodes, const 
   // Upper triangle only (CHOLMOD reads a symmetric matrix from one half).
   std::vector<Eigen::Triplet<double>> entries;
   entries.reserve(tetrahedra.size() * 10);
-  for (const auto& t : tetrahedra) {
+  for (std::size_t index = 0; index < tetrahedra.size(); ++index) {
+    const auto& t = tetrahedra[index];
+    const double weight = weights.empty() ? 1.0 : weights[index];
     const P1Tetrahedron e = p1_tetrahedron({nodes[static_cast<std::size_t>(t[0])], nodes[static_cast<std::size_t>(t[1])],
                                             nodes[static_cast<std::size_t>(t[2])], nodes[static_cast<std::size_t>(t[3])]});
     for (int a = 0; a < 4; ++a) {
@@ -95,7 +105,7 @@ void PressurePoisson::assemble(const std::vector<Eigen::Vector3d>& nodes, const 
       for (int b = 0; b < 4; ++b) {
         const int column = unknown_of_node_[static_cast<std::size_t>(t[b])];
         if (column < row) continue;  // held nodes (−1) and the lower half
-        entries.emplace_back(row, column, e.volume * e.gradient.row(a).dot(e.gradient.row(b)));
+        entries.emplace_back(row, column, weight * e.volume * e.gradient.row(a).dot(e.gradient.row(b)));
       }
     }
   }
@@ -136,10 +146,15 @@ void PressurePoisson::assemble(const std::vector<Eigen::Vector3d>& nodes, const 
   start = std::chrono::steady_clock::now();
   cholmod_factorize(&a, cholmod_->factor, &c);
   timings_.factorise_s = seconds_since(start);
+  ++factorisations_;
   if (c.status == CHOLMOD_NOT_POSDEF)
     throw std::runtime_error("PressurePoisson: the Laplacian is not positive definite at column " + std::to_string(cholmod_->factor->minor) +
                              " (degenerate tetrahedra?)");
   if (c.status < CHOLMOD_OK) throw std::runtime_error("PressurePoisson: CHOLMOD factorisation failed (status " + std::to_string(c.status) + ")");
+  factorised_nodes_ = nodes;
+  factorised_tetrahedra_ = tetrahedra;
+  factorised_held_ = held_at_zero;
+  factorised_weights_ = weights;
 }
 
 std::vector<double> PressurePoisson::solve(const std::vector<double>& rhs) const

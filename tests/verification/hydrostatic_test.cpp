@@ -2,8 +2,9 @@
 // check): the initial pressure in balance with gravity and the fractional
 // step after it must hold the water at rest with p = ρ·g·(H − z).
 
+#include "fluid_lattice.hpp"
+
 #include "geometry/alpha_mesh.hpp"
-#include "solver/pfem/fractional_step.hpp"
 
 #include <gtest/gtest.h>
 
@@ -18,16 +19,14 @@ TEST(Hydrostatic, WaterColumnStaysAtRestWithHydrostaticPressure)
   // 10 × 10 cm, 20 cm of water (PARAMETERS.md: ρ 1000 kg/m³, μ 1.052e-3 Pa·s),
   // nodes every 2 cm; walls on the sides and the floor.
   const double h = 0.02, side = 0.1, height = 0.2, g = 9.81;
-  const NewtonianFluid water{1000.0, 1.052e-3};
-  FluidNodes nodes;
+  const Fluid water = Fluid::newtonian(1000.0, 1.052e-3);
   const int nx = static_cast<int>(std::lround(side / h)) + 1, nz = static_cast<int>(std::lround(height / h)) + 1;
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < nx; ++j)
-      for (int i = 0; i < nx; ++i) {
-        nodes.position.push_back(h * Eigen::Vector3d(i, j, k));
-        nodes.velocity.push_back(Eigen::Vector3d::Zero());
-        nodes.wall.push_back(i == 0 || j == 0 || i == nx - 1 || j == nx - 1 || k == 0);
-      }
+  testing::FluidLattice lattice({nx, nx, nz}, h);
+  FluidNodes& nodes = lattice.nodes;
+  for (std::size_t a = 0; a < nodes.size(); ++a) {
+    const auto at = lattice.at(a);
+    nodes.wall[a] = at.i == 0 || at.j == 0 || at.i == nx - 1 || at.j == nx - 1 || at.k == 0;
+  }
   const geometry::AlphaMesh mesh = geometry::alpha_mesh(nodes.position, std::vector<double>(nodes.size(), h), 1.2);
   FractionalStep step;
   const double dt = 1e-3;  // s
