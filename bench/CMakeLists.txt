@@ -21,3 +21,7 @@ target_include_directories(time_step_study PRIVATE ${PROJECT_SOURCE_DIR})
 add_executable(oblique_impact_study accuracy/oblique_impact_study.cpp)
 target_link_libraries(oblique_impact_study PRIVATE millsim_solver millsim_warnings)
 target_include_directories(oblique_impact_study PRIVATE ${PROJECT_SOURCE_DIR})
+
+add_executable(dam_break_study accuracy/dam_break_study.cpp)
+target_link_libraries(dam_break_study PRIVATE millsim_solver millsim_warnings)
+target_include_directories(dam_break_study PRIVATE ${PROJECT_SOURCE_DIR})

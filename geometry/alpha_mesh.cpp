@@ -35,7 +35,7 @@ using Delaunay = CGAL::Delaunay_triangulation_3<Kernel, Tds<Concurrency>>;
 
 template <class Concurrency>
 AlphaMesh triangulate_and_filter(const std::vector<Eigen::Vector3d>& nodes, const std::vector<double>& spacing, double alpha,
-                 const std::vector<std::pair<Point, int>>& points)
+                                 const std::vector<char>& solid, const std::vector<std::pair<Point, int>>& points)
 {
   Delaunay<Concurrency> delaunay;
   if constexpr (std::is_same_v<Concurrency, CGAL::Parallel_tag>) {
@@ -70,7 +70,16 @@ AlphaMesh triangulate_and_filter(const std::vector<Eigen::Vector3d>& nodes, cons
     for (std::size_t k = first; k < last; ++k) {
       const Cell& c = cells[k];
       double h = 0;
-      for (int v = 0; v < 4; ++v) h += 0.25 * spacing[static_cast<std::size_t>(c->vertex(v)->info())];
+      int solid_nodes = 0;
+      for (int v = 0; v < 4; ++v) {
+        const auto node = static_cast<std::size_t>(c->vertex(v)->info());
+        h += 0.25 * spacing[node];
+        solid_nodes += !solid.empty() && solid[node];
+      }
+      if (solid_nodes == 4) {
+        c->info() = 0;
+        continue;
+      }
       const double r2 = CGAL::squared_radius(c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point(), c->vertex(3)->point());
       c->info() = r2 < alpha * alpha * h * h;
     }
@@ -119,8 +128,11 @@ bool parallel_delaunay_available()
 #endif
 }
 
-AlphaMesh alpha_mesh(const std::vector<Eigen::Vector3d>& nodes, const std::vector<double>& spacing, double alpha, DelaunayThreads threads)
+AlphaMesh alpha_mesh(const std::vector<Eigen::Vector3d>& nodes, const std::vector<double>& spacing, double alpha, DelaunayThreads threads,
+                     const std::vector<char>& solid)
 {
+  if (!solid.empty() && solid.size() != nodes.size())
+    throw std::invalid_argument("alpha_mesh: " + std::to_string(nodes.size()) + " nodes but " + std::to_string(solid.size()) + " wall flags");
   if (spacing.size() != nodes.size())
     throw std::invalid_argument("alpha_mesh: " + std::to_string(nodes.size()) + " nodes but " + std::to_string(spacing.size()) + " spacings");
   if (!(alpha > 0)) throw std::invalid_argument("alpha_mesh: alpha must be positive");
@@ -130,11 +142,11 @@ AlphaMesh alpha_mesh(const std::vector<Eigen::Vector3d>& nodes, const std::vecto
   points.reserve(nodes.size());
   for (std::size_t i = 0; i < nodes.size(); ++i) points.emplace_back(Point(nodes[i].x(), nodes[i].y(), nodes[i].z()), static_cast<int>(i));
 #ifdef CGAL_LINKED_WITH_TBB
-  if (threads == DelaunayThreads::all) return triangulate_and_filter<CGAL::Parallel_tag>(nodes, spacing, alpha, points);
+  if (threads == DelaunayThreads::all) return triangulate_and_filter<CGAL::Parallel_tag>(nodes, spacing, alpha, solid, points);
 #else
   (void)threads;
 #endif
-  return triangulate_and_filter<CGAL::Sequential_tag>(nodes, spacing, alpha, points);
+  return triangulate_and_filter<CGAL::Sequential_tag>(nodes, spacing, alpha, solid, points);
 }
 
 double AlphaMesh::volume(const std::vector<Eigen::Vector3d>& nodes) const

@@ -40,8 +40,12 @@ enum class DelaunayThreads { one, all };
 // spacing or alpha. DelaunayThreads::all builds the triangulation with CGAL's
 // parallel (TBB) insertion, and runs the alpha test on every thread, where
 // this build has TBB.
+//
+// solid: per node, 1 for a node on a wall (empty: none). A tetrahedron whose
+// four nodes are all on walls holds no fluid (PFEM practice: it spans a
+// corner or a concave part of the wall) and is dropped too.
 AlphaMesh alpha_mesh(const std::vector<Eigen::Vector3d>& nodes, const std::vector<double>& spacing, double alpha,
-                     DelaunayThreads threads = DelaunayThreads::one);
+                     DelaunayThreads threads = DelaunayThreads::one, const std::vector<char>& solid = {});
 
 // Whether this build can triangulate in parallel (CGAL linked with TBB).
 bool parallel_delaunay_available();

@@ -10,8 +10,9 @@ add_library(millsim_solver STATIC
   dem/insertion.cpp
   dem/mesh_parts.cpp
   dem/saved_bed.cpp
+  pfem/fluid_domain.cpp
   pfem/fractional_step.cpp
-  pfem/pressure_poisson.cpp
+  pfem/laplace_system.cpp
   errors.cpp
   io/atomic_file.cpp
   io/hdf5_file.cpp

@@ -53,6 +53,7 @@ void FractionalStep::check_sizes(const FluidNodes& nodes, const geometry::AlphaM
   check_size(nodes.volume_force, n, "volume_force", true);
   check_size(nodes.fixed, n, "fixed", true);
   check_size(nodes.slip_normal, n, "slip_normal", true);
+  check_size(nodes.second_slip_normal, n, "second_slip_normal", true);
   check_size(nodes.outflow, n, "outflow", true);
 }
 
@@ -67,17 +68,16 @@ void FractionalStep::compute_elements(const FluidNodes& nodes, const geometry::A
 
 void FractionalStep::explicit_terms(const FluidNodes& nodes, const geometry::AlphaMesh& mesh, const Fluid& fluid, FluidStepReport& report)
 {
-  // Per tetrahedron: the shear rate and viscosity of uⁿ, the viscous forces
-  // −∫∇N_a·σ' dV, the convective forces, the do-nothing boundary term on
-  // outflow faces, the lumped mass and the stability bounds.
+  // Per tetrahedron: the shear rate and viscosity of uⁿ, the explicit half
+  // of the viscous forces −∫μ·(∇u)ᵀ·∇N_a dV, the convective forces, the
+  // do-nothing boundary term on outflow faces, the lumped mass and the
+  // stability bound.
   const std::size_t n = nodes.size();
   const double rho = fluid.density;
   const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
   const char no = 0;
   report.min_viscosity = std::numeric_limits<double>::infinity();
-  report.convective_limit_s = std::numeric_limits<double>::infinity();
   lumped_.assign(n, 0.0);      // m³
-  gershgorin_.assign(n, 0.0);  // Pa·s·m
   forces_.assign(n, zero);     // N
   viscosity_.resize(elements_.size());
   convective_speed_.resize(elements_.size());
@@ -87,8 +87,7 @@ void FractionalStep::explicit_terms(const FluidNodes& nodes, const geometry::Alp
     Eigen::Matrix<double, 4, 3> u;
     for (int b = 0; b < 4; ++b) u.row(b) = nodes.velocity[node(t[b])].transpose();
     const Eigen::Matrix3d velocity_gradient = u.transpose() * el.gradient;  // G_ij = ∂u_i/∂x_j
-    const Eigen::Matrix3d strain_rate2 = velocity_gradient + velocity_gradient.transpose();  // 2·D
-    const double shear_rate = std::sqrt(0.5 * strain_rate2.squaredNorm());  // √(2·D:D)
+    const double shear_rate = std::sqrt(0.5 * (velocity_gradient + velocity_gradient.transpose()).squaredNorm());  // √(2·D:D)
     const double mu = fluid.viscosity_at(shear_rate);
     report.max_shear_rate = std::max(report.max_shear_rate, shear_rate);
     report.min_viscosity = std::min(report.min_viscosity, mu);
@@ -97,29 +96,21 @@ void FractionalStep::explicit_terms(const FluidNodes& nodes, const geometry::Alp
     // Convective velocity c = u − u_mesh: u at fixed nodes, 0 at moving ones.
     Eigen::Vector3d convective_sum = zero;
     std::array<Eigen::Vector3d, 4> convective;
-    double fastest = 0, fastest_convective = 0;
     for (int b = 0; b < 4; ++b) {
       convective[b] = at_or(nodes.fixed, node(t[b]), no) ? nodes.velocity[node(t[b])] : zero;
       convective_sum += convective[b];
-      fastest = std::max(fastest, nodes.velocity[node(t[b])].norm());
-      fastest_convective = std::max(fastest_convective, convective[b].norm());
     }
+    const bool convects = convective_sum.squaredNorm() > 0 || convective[0].squaredNorm() > 0;
     viscosity_[e] = mu;
     convective_speed_[e] = convective_sum.norm() / 4;
-    double largest_gradient = 0;
-    for (int a = 0; a < 4; ++a) largest_gradient = std::max(largest_gradient, el.gradient.row(a).norm());
-    if (fastest > 0) report.convective_limit_s = std::min(report.convective_limit_s, 1 / (largest_gradient * fastest));
-    if (fastest_convective > 0)
-      report.convective_limit_s = std::min(report.convective_limit_s, 2 * mu / rho / (fastest_convective * fastest_convective));
 
     for (int a = 0; a < 4; ++a) {
       const std::size_t i = node(t[a]);
       lumped_[i] += el.volume / 4;
-      forces_[i] -= mu * el.volume * strain_rate2 * el.gradient.row(a).transpose();
-      if (fastest_convective > 0) forces_[i] -= rho * el.volume / 20 * velocity_gradient * (convective_sum + convective[a]);
-      double coupling = 0;
-      for (int b = 0; b < 4; ++b) coupling += std::abs(el.gradient.row(a).dot(el.gradient.row(b)));
-      gershgorin_[i] += mu * el.volume * coupling;
+      // The transposed half of the viscous stress, explicit (the other half,
+      // μ·∇u, is implicit in the predictor).
+      forces_[i] -= mu * el.volume * velocity_gradient.transpose() * el.gradient.row(a).transpose();
+      if (convects) forces_[i] -= rho * el.volume / 20 * velocity_gradient * (convective_sum + convective[a]);
     }
     if (!nodes.outflow.empty())
       for (int k = 0; k < 4; ++k) {
@@ -135,10 +126,25 @@ void FractionalStep::explicit_terms(const FluidNodes& nodes, const geometry::Alp
       }
   }
   if (elements_.empty()) report.min_viscosity = 0;
-  double largest_rate = 0;  // 1/s
-  for (std::size_t a = 0; a < n; ++a)
-    if (!nodes.wall[a] && mesh.in_fluid[a]) largest_rate = std::max(largest_rate, gershgorin_[a] / (rho * lumped_[a]));
-  report.viscous_limit_s = largest_rate > 0 ? 1 / largest_rate : std::numeric_limits<double>::infinity();
+}
+
+double FractionalStep::convective_limit(const FluidNodes& nodes, const geometry::AlphaMesh& mesh, double density) const
+{
+  const char no = 0;
+  double limit = std::numeric_limits<double>::infinity();
+  for (std::size_t e = 0; e < mesh.tetrahedra.size(); ++e) {
+    const auto& t = mesh.tetrahedra[e];
+    double fastest = 0, fastest_convective = 0, shortest_edge2 = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 4; ++a) {
+      const double speed = nodes.velocity[node(t[a])].norm();
+      fastest = std::max(fastest, speed);
+      if (at_or(nodes.fixed, node(t[a]), no)) fastest_convective = std::max(fastest_convective, speed);
+      for (int b = a + 1; b < 4; ++b) shortest_edge2 = std::min(shortest_edge2, (nodes.position[node(t[a])] - nodes.position[node(t[b])]).squaredNorm());
+    }
+    if (fastest > 0) limit = std::min(limit, std::sqrt(shortest_edge2) / fastest);
+    if (fastest_convective > 0) limit = std::min(limit, 2 * viscosity_[e] / density / (fastest_convective * fastest_convective));
+  }
+  return limit;
 }
 
 FluidStepReport FractionalStep::limits(const FluidNodes& nodes, const geometry::AlphaMesh& mesh, const Fluid& fluid)
@@ -147,6 +153,7 @@ FluidStepReport FractionalStep::limits(const FluidNodes& nodes, const geometry::
   compute_elements(nodes, mesh);
   FluidStepReport report;
   explicit_terms(nodes, mesh, fluid, report);
+  report.convective_limit_s = convective_limit(nodes, mesh, fluid.density);
   return report;
 }
 
@@ -161,14 +168,40 @@ FluidStepReport FractionalStep::advance(FluidNodes& nodes, const geometry::Alpha
   const auto& tetrahedra = mesh.tetrahedra;
   compute_elements(nodes, mesh);
   auto slips = [&](std::size_t a) { return !nodes.slip_normal.empty() && nodes.slip_normal[a].squaredNorm() > 0; };
+  auto second_slip = [&](std::size_t a) { return !nodes.second_slip_normal.empty() && nodes.second_slip_normal[a].squaredNorm() > 0; };
   auto project_slip = [&](std::size_t a, Eigen::Vector3d& u) {
-    if (slips(a)) u -= u.dot(nodes.slip_normal[a]) * nodes.slip_normal[a];
+    if (!slips(a)) return;
+    if (second_slip(a)) {  // on the line where two slip planes meet: along it
+      const Eigen::Vector3d along = nodes.slip_normal[a].cross(nodes.second_slip_normal[a]).normalized();
+      u = u.dot(along) * along;
+    } else {
+      u -= u.dot(nodes.slip_normal[a]) * nodes.slip_normal[a];
+    }
+  };
+  // Whether the face normal lies along one of the node's slip normals.
+  auto in_slip_plane = [&](std::size_t a, const Eigen::Vector3d& normal) {
+    const double within = 0.99 * normal.norm();  // 8°
+    return (slips(a) && std::abs(normal.dot(nodes.slip_normal[a])) > within) ||
+           (second_slip(a) && std::abs(normal.dot(nodes.second_slip_normal[a])) > within);
   };
 
-  // p = 0 held at outflow nodes and on the free surface (boundary nodes on
-  // no wall).
+  // p = 0 held at outflow nodes and on the free surface: the nodes not on
+  // a wall of the boundary faces that lie on no wall (a face of three wall
+  // nodes) and on no slip plane (three slip nodes, the face in their plane).
   held_.assign(n, 0);
-  for (std::size_t a = 0; a < n; ++a) held_[a] = at_or(nodes.outflow, a, no) || (mesh.on_boundary[a] && !nodes.wall[a] && !slips(a));
+  for (std::size_t a = 0; a < n; ++a) held_[a] = at_or(nodes.outflow, a, no);
+  for (const auto& f : mesh.boundary_faces) {
+    const std::size_t f0 = node(f[0]), f1 = node(f[1]), f2 = node(f[2]);
+    if (nodes.wall[f0] && nodes.wall[f1] && nodes.wall[f2]) continue;
+    const Eigen::Vector3d normal = (nodes.position[f1] - nodes.position[f0]).cross(nodes.position[f2] - nodes.position[f0]);
+    if (in_slip_plane(f0, normal) && in_slip_plane(f1, normal) && in_slip_plane(f2, normal)) continue;
+    for (const std::size_t a : {f0, f1, f2})
+      if (!nodes.wall[a]) held_[a] = 1;
+  }
+  // A piece of fluid with no free surface and no outflow (a full, closed
+  // container; a sliver cut off in a corner) fixes p only up to a constant:
+  // one of its nodes is held as the gauge.
+  for (const int a : pieces_without_held_node(n, tetrahedra, held_)) held_[node(a)] = 1;
 
   if (nodes.pressure.size() != n) {
     // No pressure yet: the one in balance with the body forces, from
@@ -191,17 +224,31 @@ FluidStepReport FractionalStep::advance(FluidNodes& nodes, const geometry::Alpha
   // 1. Predictor.
   FluidStepReport report;
   explicit_terms(nodes, mesh, fluid, report);
+  rhs_.resize(n);
+  held_values_.resize(n);
   nodal_pressure_forces(tetrahedra, nodes.pressure);
+  // (ρ/Δt)·M_L·u* + K_μ·u* = (ρ/Δt)·M_L·uⁿ + F − ∫N_a ∇pⁿ dV + M_L·(ρ·g + f),
+  // K_μ = Σ_e μ_e·V_e·∇N_a·∇N_b the implicit half of the viscous stress (so
+  // no viscous step limit: Delaunay's slivers would make an explicit one
+  // arbitrarily small), F the explicit forces; one factorisation, a solve
+  // per component, walls held at their velocity.
+  viscous_.assemble(nodes.position, tetrahedra, nodes.wall, viscosity_, rho / dt);
   predicted_.resize(n);
-  for (std::size_t a = 0; a < n; ++a) {
-    if (nodes.wall[a]) {
-      predicted_[a] = at_or(nodes.wall_velocity, a, zero);
-    } else if (!mesh.in_fluid[a]) {
-      predicted_[a] = nodes.velocity[a] + dt * gravity;  // a free node: ballistic
-    } else {
-      predicted_[a] = nodes.velocity[a] + dt * ((forces_[a] - pressure_forces_[a]) / (rho * lumped_[a]) + gravity + at_or(nodes.volume_force, a, zero) / rho);
-      project_slip(a, predicted_[a]);
+  for (int c = 0; c < 3; ++c) {
+    for (std::size_t a = 0; a < n; ++a) {
+      rhs_[a] = lumped_[a] * (rho / dt * nodes.velocity[a][c] + rho * gravity[c] + at_or(nodes.volume_force, a, zero)[c]) + forces_[a][c] -
+                pressure_forces_[a][c];
+      held_values_[a] = at_or(nodes.wall_velocity, a, zero)[c];
     }
+    const std::vector<double> component = viscous_.solve(rhs_, held_values_);
+    for (std::size_t a = 0; a < n; ++a) predicted_[a][c] = component[a];
+  }
+  for (std::size_t a = 0; a < n; ++a) {
+    if (nodes.wall[a]) continue;
+    if (!mesh.in_fluid[a])
+      predicted_[a] = nodes.velocity[a] + dt * gravity;  // a free node: ballistic
+    else
+      project_slip(a, predicted_[a]);
   }
 
   // 2. Pressure increment, stabilised by orthogonal sub-scales (Codina
@@ -212,18 +259,22 @@ FluidStepReport FractionalStep::advance(FluidNodes& nodes, const geometry::Alpha
   // would otherwise admit at steady state) is penalised; a linear pressure
   // (hydrostatic, Poiseuille) is not touched. With δp = pⁿ⁺¹ − pⁿ:
   //   Σ_e (1 + ρ·τ_e/Δt)·K_e·δp = −(ρ/Δt)·[∫N_a ∇·u* dV + Σ_e τ_e·V_e·∇N_a·(∇pⁿ_e − Π̄ⁿ_e)]
-  // with δp = 0 (p stays 0) where held, and τ_e = (4·μ_e/h_e² + 2·ρ·|c̄_e|/h_e)⁻¹
-  // (the constants of Codina 2002 for linear elements; h_e = (6√2·V_e)^⅓,
-  // the edge of the regular tetrahedron of that volume).
+  // with δp = 0 (p stays 0) where held, and τ_e = (4·μ_e/h_e² + 2·ρ·|c̄_e|/h_e
+  // + ρ/Δt)⁻¹ (the constants of Codina 2002 for linear elements, and the
+  // time-step term of the dynamic sub-scales of Codina et al. 2007, which
+  // bounds τ by Δt/ρ: without it a Lagrangian water node, c = 0, gets
+  // τ = h²/(4μ), thousands of steps, and the penalty swamps the
+  // divergence-free condition; h_e = (6√2·V_e)^⅓, the edge of the regular
+  // tetrahedron of that volume).
   projection_.resize(n);
   for (std::size_t a = 0; a < n; ++a) projection_[a] = lumped_[a] > 0 ? Eigen::Vector3d(pressure_forces_[a] / lumped_[a]) : zero;
-  rhs_.assign(n, 0.0);
+  std::fill(rhs_.begin(), rhs_.end(), 0.0);
   weights_.resize(elements_.size());
   for (std::size_t e = 0; e < elements_.size(); ++e) {
     const auto& t = tetrahedra[e];
     const P1Tetrahedron& el = elements_[e];
     const double size = std::cbrt(6 * std::sqrt(2.0) * el.volume);
-    const double tau = 1 / (4 * viscosity_[e] / (size * size) + 2 * rho * convective_speed_[e] / size);
+    const double tau = 1 / (4 * viscosity_[e] / (size * size) + 2 * rho * convective_speed_[e] / size + rho / dt);
     weights_[e] = 1 + rho * tau / dt;
     double divergence = 0;
     Eigen::Vector3d fluctuation = zero;  // ∇pⁿ − Π̄ⁿ on the tetrahedron
@@ -255,6 +306,7 @@ FluidStepReport FractionalStep::advance(FluidNodes& nodes, const geometry::Alpha
     if (!at_or(nodes.fixed, a, no)) nodes.position[a] += dt * u;
     report.max_speed = std::max(report.max_speed, u.norm());
   }
+  report.convective_limit_s = convective_limit(nodes, mesh, rho);  // of the new state, for the next step
   const auto& timings = poisson_.last_timings();
   report.assemble_s = timings.assemble_s;
   report.factorise_s = timings.factorise_s;

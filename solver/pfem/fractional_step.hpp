@@ -6,13 +6,14 @@
 // inflow and outflow sections), where the convective velocity c = u − u_mesh
 // = u brings in the convective term of Eq. 10:
 //
-//   1. predictor   ρ·M_L·(u* − uⁿ)/Δt = −∫∇N_a·σ'(uⁿ) dV − ρ·∫N_a (c·∇)uⁿ dV − ∫N_a ∇pⁿ dV + M_L·(ρ·g + f)
+//   1. predictor   ρ·M_L·(u* − uⁿ)/Δt = −∫μ·∇u*:∇N_a dV − ∫μ·(∇uⁿ)ᵀ·∇N_a dV − ρ·∫N_a (c·∇)uⁿ dV − ∫N_a ∇pⁿ dV + M_L·(ρ·g + f)
 //   2. pressure    K·δp = −(ρ/Δt)·∫N_a ∇·u* dV,  δp = 0 where p is held;  pⁿ⁺¹ = pⁿ + δp
 //   3. correction  uⁿ⁺¹ = u* − (Δt/ρ)·M_L⁻¹·∫N_a ∇δp dV
 //   4. motion      xⁿ⁺¹ = xⁿ + Δt·uⁿ⁺¹ (nodes not fixed)
 //
-// with σ' = μ(γ̇)·(∇u + ∇uᵀ) the viscous stress, μ per tetrahedron from its
-// shear rate γ̇ = √(2·D:D) (paper Eq. 13 for the Cross slurry), explicit; K
+// with the viscous stress σ' = μ(γ̇)·(∇u + ∇uᵀ) split into an implicit
+// half μ·∇u and an explicit half μ·(∇u)ᵀ, μ per tetrahedron from the shear
+// rate γ̇ = √(2·D:D) of uⁿ (paper Eq. 13 for the Cross slurry); K
 // the P1 Laplacian; M_L the lumped mass (V/4 per node and tetrahedron); the
 // convective term with the consistent P1 mass (∫N_a N_b = V·(1 + δ_ab)/20)
 // and the element's constant ∇u, unstabilised Galerkin (see docs/pfem.md).
@@ -32,13 +33,18 @@
 //   outflow  p = 0 held, and the do-nothing condition μ·∂u/∂n − p·n = 0 on
 //            its faces (the boundary term ∫N_a μ·(∇u)ᵀ·n dA is added, so that
 //            a fully developed flow leaves unchanged).
-//   free surface: the alpha shape's boundary nodes that are none of these;
-//            p = 0 held, traction free.
+//   free surface: the nodes (not on walls) of the alpha shape's boundary
+//            faces that lie on no wall and no slip plane; p = 0 held,
+//            traction free.
+// A piece of fluid with no held node (a full, closed container) has one of
+// its nodes held at p = 0 as the gauge.
+// A wall node may carry a slip normal too, so that the faces of a slip
+// plane that reach the wall count as the plane's.
 // Nodes in no tetrahedron (spray, droplets) fly freely under gravity.
 
 #include "fluid.hpp"
 #include "p1_tetrahedron.hpp"
-#include "pressure_poisson.hpp"
+#include "laplace_system.hpp"
 
 #include "geometry/alpha_mesh.hpp"
 
@@ -60,6 +66,7 @@ struct FluidNodes {
   std::vector<Eigen::Vector3d> volume_force;   // N/m³ on the fluid (e.g. the beads' drag reaction; empty: none)
   std::vector<char> fixed;                     // 1: the node stays in place (Eulerian); empty: all move with the fluid
   std::vector<Eigen::Vector3d> slip_normal;    // unit normal of a free-slip wall (zero: none); empty: none
+  std::vector<Eigen::Vector3d> second_slip_normal;  // of a second slip wall meeting the first at the node (zero: none); empty: none
   std::vector<char> outflow;                   // 1: p = 0 held, do-nothing faces; empty: none
   std::size_t size() const { return position.size(); }
 };
@@ -68,17 +75,15 @@ struct FluidStepReport {
   double max_speed = 0;                  // m/s, after the step
   double max_shear_rate = 0;             // 1/s, of uⁿ over the tetrahedra
   double min_viscosity = 0, max_viscosity = 0;  // Pa·s, over the tetrahedra
-  // Stability limits of the explicit terms for this step's state (the step
-  // is stable below both; see stable_step()):
-  //   viscous: Δt ≤ 1/max_a R_a with R_a = Σ_e μ_e·V_e·Σ_b |∇N_a·∇N_b| / (ρ·m_a),
-  //            a Gershgorin bound on M_L⁻¹K (forward Euler needs Δt ≤ 2/λ_max,
-  //            and the stress form's λ is at most twice the Laplacian's)
-  //   convective: Δt ≤ h_e/max|u| per tetrahedron (a node moves less than the
-  //            smallest altitude h_e = 1/max_a |∇N_a|), and on Eulerian
-  //            tetrahedra also Δt ≤ 2·ν_e/|c|² (forward Euler, Galerkin convection)
-  double viscous_limit_s = 0, convective_limit_s = 0;
+  // Stability limit of the explicit terms for the next step, from the state
+  // after this one (the viscosities of this one's start): Δt ≤
+  // l_e/max|u| per tetrahedron (a node moves less than the shortest edge
+  // l_e: the altitudes of Delaunay's slivers would be far too strict), and
+  // on Eulerian tetrahedra also Δt ≤ 2·ν_e/|c|² (forward Euler, Galerkin
+  // convection). The viscosity is implicit (no limit of its own).
+  double convective_limit_s = 0;
   double assemble_s = 0, factorise_s = 0, solve_s = 0;
-  double stable_step() const { return std::min(viscous_limit_s, convective_limit_s); }
+  double stable_step() const { return convective_limit_s; }
 };
 
 // A step that produced a non-finite velocity or pressure.
@@ -105,15 +110,18 @@ private:
   void check_sizes(const FluidNodes& nodes, const geometry::AlphaMesh& mesh) const;
   void compute_elements(const FluidNodes& nodes, const geometry::AlphaMesh& mesh);
   // The explicit forces of the predictor (viscous, convective, do-nothing
-  // outflow faces) into forces_, the lumped mass and the limits into report.
+  // outflow faces) into forces_, the lumped mass, and the element
+  // viscosities into viscosity_ and report.
   void explicit_terms(const FluidNodes& nodes, const geometry::AlphaMesh& mesh, const Fluid& fluid, FluidStepReport& report);
+  double convective_limit(const FluidNodes& nodes, const geometry::AlphaMesh& mesh, double density) const;
   void nodal_pressure_forces(const std::vector<std::array<int, 4>>& tetrahedra, const std::vector<double>& p);
 
-  PressurePoisson poisson_;  // keeps its symbolic analysis between steps on one mesh
+  LaplaceSystem poisson_;  // keeps its symbolic analysis between steps on one mesh
+  LaplaceSystem viscous_;  // the implicit viscous predictor, likewise
   // Scratch, kept between steps so that a step allocates nothing once sized.
   std::vector<P1Tetrahedron> elements_;
   std::vector<char> held_;
-  std::vector<double> lumped_, rhs_, gershgorin_;
+  std::vector<double> lumped_, rhs_, held_values_;
   std::vector<double> viscosity_, convective_speed_, weights_;  // per tetrahedron
   std::vector<Eigen::Vector3d> forces_, pressure_forces_, predicted_, projection_;
 };

@@ -85,6 +85,34 @@ TEST(AlphaMesh, GapsAndDetachedNodesAreNotBridged)
   EXPECT_FALSE(mesh.on_boundary.back());
 }
 
+TEST(AlphaMesh, TetrahedraOfWallNodesOnlyAreDropped)
+{
+  // A 6³ lattice cube with walls on its floor and on one side: the
+  // tetrahedra with all four nodes on those walls lie along their common
+  // edge (each lattice cube there has at most two nodes off the walls), so
+  // exactly those go; walls on the floor alone leave the cube whole (no
+  // tetrahedron has four nodes on one plane).
+  std::vector<Eigen::Vector3d> nodes;
+  add_lattice(nodes, 6, Eigen::Vector3d::Zero());
+  const std::vector<double> spacing(nodes.size(), h);
+  std::vector<char> floor(nodes.size()), floor_and_side(nodes.size());
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    floor[i] = nodes[i].z() < 0.5 * h;
+    floor_and_side[i] = floor[i] || nodes[i].x() < 0.5 * h;
+  }
+  const AlphaMesh whole = alpha_mesh(nodes, spacing, 1.2);
+  EXPECT_EQ(alpha_mesh(nodes, spacing, 1.2, DelaunayThreads::one, floor).tetrahedra.size(), whole.tetrahedra.size());
+  const AlphaMesh cut = alpha_mesh(nodes, spacing, 1.2, DelaunayThreads::one, floor_and_side);
+  std::size_t wall_only = 0;
+  for (const auto& t : whole.tetrahedra)
+    wall_only += floor_and_side[t[0]] && floor_and_side[t[1]] && floor_and_side[t[2]] && floor_and_side[t[3]];
+  EXPECT_GT(wall_only, 0u);
+  EXPECT_EQ(cut.tetrahedra.size(), whole.tetrahedra.size() - wall_only);
+  for (const auto& t : cut.tetrahedra)
+    EXPECT_FALSE(floor_and_side[t[0]] && floor_and_side[t[1]] && floor_and_side[t[2]] && floor_and_side[t[3]]);
+  EXPECT_THROW(alpha_mesh(nodes, spacing, 1.2, DelaunayThreads::one, std::vector<char>(3, 1)), std::invalid_argument);
+}
+
 TEST(AlphaMesh, ParallelDelaunayGivesTheSameMesh)
 {
   if (!parallel_delaunay_available()) GTEST_SKIP() << "this build has no TBB";

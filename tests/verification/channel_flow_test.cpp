@@ -54,19 +54,21 @@ std::vector<char> section(const FluidLattice& lattice, int i)
   return flags;
 }
 
-// Steps at the stable step of the current state (the limits of state n
-// choose step n + 1) until `duration`; returns the number of steps. (The
-// limits carry a factor 2 of margin; see the divergence test below.)
+// Steps of duration/200 (the implicit viscosity needs no smaller step for
+// these steady flows), or the stable step of the current state where that is
+// smaller (the limits of state n choose step n + 1), until `duration`;
+// returns the number of steps.
 int run_for(FractionalStep& step, FluidNodes& nodes, const geometry::AlphaMesh& mesh, const Fluid& fluid, double duration)
 {
-  double time = 0, dt = step.limits(nodes, mesh, fluid).stable_step();
+  const double largest = duration / 200;
+  double time = 0, dt = std::min(largest, step.limits(nodes, mesh, fluid).stable_step());
   int steps = 0;
   while (time < duration) {
     dt = std::min(dt, duration - time);
     const FluidStepReport report = step.advance(nodes, mesh, fluid, Eigen::Vector3d::Zero(), dt);
     time += dt;
     ++steps;
-    dt = report.stable_step();
+    dt = std::min(largest, report.stable_step());
   }
   return steps;
 }
@@ -164,7 +166,7 @@ struct CrossLaw {
       while (stress(high) < tau) high *= 2;
     if (stress(high) < tau) throw std::invalid_argument("stress above the Cross law's peak");
     double low = 0;
-    for (int it = 0; it < 200; ++it) {
+    for (int it = 0; it < 80; ++it) {  // 2^-80: below round-off
       const double mid = 0.5 * (low + high);
       (stress(mid) < tau ? low : high) = mid;
     }
@@ -172,10 +174,10 @@ struct CrossLaw {
   }
 };
 
-// u(s) = ∫_s^b γ̇(τ(σ)) dσ, Simpson's rule on 2000 intervals.
+// u(s) = ∫_s^b γ̇(τ(σ)) dσ, Simpson's rule on 400 intervals.
 double velocity_from_wall(const std::function<double(double)>& rate, double s, double b)
 {
-  const int m = 2000;
+  const int m = 400;
   const double d = (b - s) / m;
   double sum = rate(s) + rate(b);
   for (int q = 1; q < m; ++q) sum += (q % 2 ? 4 : 2) * rate(s + q * d);
@@ -247,36 +249,6 @@ TEST(ChannelFlow, CrossSlurryBetweenPlatesMatchesTheSemiAnalyticProfileAndFlowRa
               100 * worst / peak, rate_per_width, reference, 100 * (rate_per_width / reference - 1));
   EXPECT_LT(worst, 0.02 * peak);                          // the 2% on the profile
   EXPECT_NEAR(rate_per_width, reference, 0.02 * reference);  // and on the flow rate
-}
-
-TEST(ChannelFlow, StepAboveTheViscousLimitDivergesAndIsReported)
-{
-  // The explicit viscosity is stable below 2/λ_max; the reported limit is
-  // a bound with a factor 2 of margin (docs/pfem.md). The water channel of
-  // the Poiseuille test, started from rest, stays bounded at the limit and
-  // must blow up at 4 times it, and the step must say so (FluidDivergence)
-  // rather than return garbage.
-  const double height = 0.01, h = height / 10, force = 0.1;
-  const Fluid water = Fluid::newtonian(1000.0, 1.052e-3);
-  for (const double factor : {1.0, 4.0}) {
-    FluidLattice lattice = driven_channel(10, h, force);
-    FluidNodes& nodes = lattice.nodes;
-    const geometry::AlphaMesh mesh = geometry::alpha_mesh(nodes.position, std::vector<double>(nodes.size(), h), 1.2);
-    FractionalStep step;
-    const double limit = step.limits(nodes, mesh, water).viscous_limit_s;
-    bool diverged = false;
-    double speed = 0;
-    try {
-      for (int s = 0; s < 2000; ++s) speed = step.advance(nodes, mesh, water, Eigen::Vector3d::Zero(), factor * limit).max_speed;
-    } catch (const FluidDivergence& error) {
-      diverged = true;
-      std::printf("at %g× the viscous limit (%.3g s): %s\n", factor, limit, error.what());
-    }
-    EXPECT_EQ(diverged, factor > 2) << factor << "× the limit";
-    // Bounded: below the steady peak G·H²/(8μ) = 1.19 mm/s (the start-up
-    // from rest approaches it from below).
-    if (!diverged) EXPECT_LT(speed, force * height * height / (8 * water.viscosity)) << factor << "× the limit";
-  }
 }
 
 }  // namespace

@@ -5,7 +5,7 @@
 
 #include "geometry/alpha_mesh.hpp"
 #include "solver/pfem/p1_tetrahedron.hpp"
-#include "solver/pfem/pressure_poisson.hpp"
+#include "solver/pfem/laplace_system.hpp"
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
@@ -70,7 +70,7 @@ double max_error(int n)
     for (int a = 0; a < 4; ++a)
       for (int b = 0; b < 4; ++b) load[t[a]] += volume / 20 * (a == b ? 2 : 1) * 3 * M_PI * M_PI * exact(c.nodes[t[b]]);
   }
-  PressurePoisson poisson;
+  LaplaceSystem poisson;
   poisson.assemble(c.nodes, c.mesh.tetrahedra, c.mesh.on_boundary);
   const std::vector<double> p = poisson.solve(load);
   double error = 0;
@@ -78,7 +78,7 @@ double max_error(int n)
   return error;
 }
 
-TEST(PressurePoisson, ManufacturedSolutionConvergesAtSecondOrder)
+TEST(LaplaceSystem, ManufacturedSolutionConvergesAtSecondOrder)
 {
   const double coarse = max_error(9), fine = max_error(17);  // h = 1/8, 1/16
   std::printf("max nodal error: %.4g at h = 1/8, %.4g at h = 1/16, ratio %.3f\n", coarse, fine, coarse / fine);
@@ -91,11 +91,11 @@ TEST(PressurePoisson, ManufacturedSolutionConvergesAtSecondOrder)
   EXPECT_LT(fine, 0.05);
 }
 
-TEST(PressurePoisson, AnalysisIsKeptWhileThePatternIsAndTheRefactorisationIsRight)
+TEST(LaplaceSystem, AnalysisIsKeptWhileThePatternIsAndTheRefactorisationIsRight)
 {
   CubeMesh c = unit_cube(7);
   std::vector<double> load(c.nodes.size(), 1.0);
-  PressurePoisson poisson;
+  LaplaceSystem poisson;
   poisson.assemble(c.nodes, c.mesh.tetrahedra, c.mesh.on_boundary);
   const std::vector<double> before = poisson.solve(load);
   // Stretching every coordinate by s scales K by s (V by s³, ∇N by 1/s): p by 1/s.
@@ -113,10 +113,37 @@ TEST(PressurePoisson, AnalysisIsKeptWhileThePatternIsAndTheRefactorisationIsRigh
   EXPECT_EQ(poisson.solve(load)[c.nodes.size() / 2], 0.0);
 }
 
-TEST(PressurePoisson, FluidWithoutAHeldNodeIsRefusedAsSingular)
+TEST(LaplaceSystem, HeldValuesAndTheMassShiftGiveTheClosedForms)
+{
+  // A linear field is harmonic and P1 holds it exactly: held on the cube's
+  // faces at x + 2y + 3z, the interior comes back to round-off (1e-12 of
+  // values of order 1). With the shift s·M_L and a constant held on the
+  // faces, u = c solves (K + s·M_L)·u = s·M_L·c everywhere (K·c = 0).
+  const CubeMesh c = unit_cube(6);
+  std::vector<double> held_values(c.nodes.size()), zero(c.nodes.size(), 0.0);
+  for (std::size_t i = 0; i < c.nodes.size(); ++i) held_values[i] = c.nodes[i].dot(Eigen::Vector3d(1, 2, 3));
+  LaplaceSystem system;
+  system.assemble(c.nodes, c.mesh.tetrahedra, c.mesh.on_boundary);
+  const std::vector<double> linear = system.solve(zero, held_values);
+  for (std::size_t i = 0; i < c.nodes.size(); ++i) EXPECT_NEAR(linear[i], held_values[i], 1e-12) << i;
+
+  const double shift = 250.0, value = 0.7;
+  std::vector<double> lumped(c.nodes.size(), 0.0);
+  for (const auto& t : c.mesh.tetrahedra) {
+    const double volume = p1_tetrahedron({c.nodes[t[0]], c.nodes[t[1]], c.nodes[t[2]], c.nodes[t[3]]}).volume;
+    for (int a : t) lumped[a] += volume / 4;
+  }
+  std::vector<double> rhs(c.nodes.size());
+  for (std::size_t i = 0; i < c.nodes.size(); ++i) rhs[i] = shift * lumped[i] * value;
+  system.assemble(c.nodes, c.mesh.tetrahedra, c.mesh.on_boundary, {}, shift);
+  const std::vector<double> constant = system.solve(rhs, std::vector<double>(c.nodes.size(), value));
+  for (std::size_t i = 0; i < c.nodes.size(); ++i) EXPECT_NEAR(constant[i], value, 1e-12) << i;
+}
+
+TEST(LaplaceSystem, FluidWithoutAHeldNodeIsRefusedAsSingular)
 {
   const CubeMesh c = unit_cube(4);
-  PressurePoisson poisson;
+  LaplaceSystem poisson;
   try {
     poisson.assemble(c.nodes, c.mesh.tetrahedra, std::vector<char>(c.nodes.size(), 0));
     FAIL() << "a pure Neumann Laplacian was factorised";

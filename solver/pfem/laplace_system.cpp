@@ -1,4 +1,4 @@
-#include "pressure_poisson.hpp"
+#include "laplace_system.hpp"
 
 #include "p1_tetrahedron.hpp"
 
@@ -12,7 +12,7 @@
 
 namespace millsim::pfem {
 
-struct PressurePoisson::Cholmod {
+struct LaplaceSystem::Cholmod {
   cholmod_common common;
   cholmod_factor* factor = nullptr;
   Cholmod() { cholmod_start(&common); }
@@ -25,10 +25,9 @@ struct PressurePoisson::Cholmod {
 
 namespace {
 
-// Whether every connected piece of the mesh has a held node; without one,
-// K of that piece is singular (p fixed only up to a constant). Told from the
-// connectivity, not from a pivot, which round-off can leave just positive.
-bool every_piece_is_held(std::size_t node_count, const std::vector<std::array<int, 4>>& tetrahedra, const std::vector<char>& held)
+}  // namespace
+
+std::vector<int> pieces_without_held_node(std::size_t node_count, const std::vector<std::array<int, 4>>& tetrahedra, const std::vector<char>& held)
 {
   std::vector<int> parent(node_count);
   for (std::size_t i = 0; i < node_count; ++i) parent[i] = static_cast<int>(i);
@@ -41,10 +40,17 @@ bool every_piece_is_held(std::size_t node_count, const std::vector<std::array<in
   std::vector<char> piece_held(node_count, 0);
   for (std::size_t i = 0; i < node_count; ++i)
     if (held[i]) piece_held[static_cast<std::size_t>(root(static_cast<int>(i)))] = 1;
-  for (const auto& t : tetrahedra)
-    if (!piece_held[static_cast<std::size_t>(root(t[0]))]) return false;
-  return true;
+  std::vector<int> unheld;
+  for (const auto& t : tetrahedra) {
+    const auto r = static_cast<std::size_t>(root(t[0]));
+    if (piece_held[r]) continue;
+    piece_held[r] = 1;  // report each piece once
+    unheld.push_back(t[0]);
+  }
+  return unheld;
 }
+
+namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point start)
 {
@@ -53,32 +59,33 @@ double seconds_since(std::chrono::steady_clock::time_point start)
 
 }  // namespace
 
-PressurePoisson::PressurePoisson() : cholmod_(std::make_unique<Cholmod>()) {}
-PressurePoisson::~PressurePoisson() = default;
+LaplaceSystem::LaplaceSystem() : cholmod_(std::make_unique<Cholmod>()) {}
+LaplaceSystem::~LaplaceSystem() = default;
 
-void PressurePoisson::assemble(const std::vector<Eigen::Vector3d>& nodes, const std::vector<std::array<int, 4>>& tetrahedra,
-                               const std::vector<char>& held_at_zero, const std::vector<double>& weights)
+void LaplaceSystem::assemble(const std::vector<Eigen::Vector3d>& nodes, const std::vector<std::array<int, 4>>& tetrahedra,
+                             const std::vector<char>& held, const std::vector<double>& weights, double mass_shift)
 {
   if (!weights.empty() && weights.size() != tetrahedra.size())
-    throw std::invalid_argument("PressurePoisson: " + std::to_string(tetrahedra.size()) + " tetrahedra but " + std::to_string(weights.size()) +
+    throw std::invalid_argument("LaplaceSystem: " + std::to_string(tetrahedra.size()) + " tetrahedra but " + std::to_string(weights.size()) +
                                 " weights");
-  if (held_at_zero.size() != nodes.size())
-    throw std::invalid_argument("PressurePoisson: " + std::to_string(nodes.size()) + " nodes but " + std::to_string(held_at_zero.size()) +
+  if (held.size() != nodes.size())
+    throw std::invalid_argument("LaplaceSystem: " + std::to_string(nodes.size()) + " nodes but " + std::to_string(held.size()) +
                                 " held flags");
-  if (!every_piece_is_held(nodes.size(), tetrahedra, held_at_zero))
-    throw std::runtime_error("PressurePoisson: the Laplacian is singular: a fluid region has no node held at p = 0 "
+  if (mass_shift == 0 && !pieces_without_held_node(nodes.size(), tetrahedra, held).empty())
+    throw std::runtime_error("LaplaceSystem: the Laplacian is singular: a fluid region has no node held at p = 0 "
                              "(no free surface, no outflow)");
   auto start = std::chrono::steady_clock::now();
-  if (cholmod_->factor && nodes == factorised_nodes_ && tetrahedra == factorised_tetrahedra_ && held_at_zero == factorised_held_ &&
-      weights == factorised_weights_) {
+  if (cholmod_->factor && nodes == factorised_nodes_ && tetrahedra == factorised_tetrahedra_ && held == factorised_held_ &&
+      weights == factorised_weights_ && mass_shift == factorised_shift_) {
     timings_ = Timings{};  // the same matrix: the factor stands
     return;
   }
+  timings_ = Timings{};
   unknown_of_node_.assign(nodes.size(), -1);
   unknown_node_.clear();
   for (const auto& t : tetrahedra)
     for (int a : t)
-      if (!held_at_zero[static_cast<std::size_t>(a)] && unknown_of_node_[static_cast<std::size_t>(a)] < 0) {
+      if (!held[static_cast<std::size_t>(a)] && unknown_of_node_[static_cast<std::size_t>(a)] < 0) {
         unknown_of_node_[static_cast<std::size_t>(a)] = static_cast<int>(unknown_node_.size());
         unknown_node_.push_back(a);
       }
@@ -91,9 +98,13 @@ void PressurePoisson::assemble(const std::vector<Eigen::Vector3d>& nodes, const 
     return;
   }
 
-  // Upper triangle only (CHOLMOD reads a symmetric matrix from one half).
+  // Upper triangle only (CHOLMOD reads a symmetric matrix from one half);
+  // the entries between unknowns and held nodes kept aside.
   std::vector<Eigen::Triplet<double>> entries;
   entries.reserve(tetrahedra.size() * 10);
+  held_coupling_row_.clear();
+  held_coupling_node_.clear();
+  held_coupling_value_.clear();
   for (std::size_t index = 0; index < tetrahedra.size(); ++index) {
     const auto& t = tetrahedra[index];
     const double weight = weights.empty() ? 1.0 : weights[index];
@@ -104,8 +115,14 @@ void PressurePoisson::assemble(const std::vector<Eigen::Vector3d>& nodes, const 
       if (row < 0) continue;
       for (int b = 0; b < 4; ++b) {
         const int column = unknown_of_node_[static_cast<std::size_t>(t[b])];
+        const double value = weight * e.volume * e.gradient.row(a).dot(e.gradient.row(b)) + (a == b ? mass_shift * e.volume / 4 : 0.0);
+        if (column < 0 && held[static_cast<std::size_t>(t[b])]) {
+          held_coupling_row_.push_back(row);
+          held_coupling_node_.push_back(t[b]);
+          held_coupling_value_.push_back(value);
+        }
         if (column < row) continue;  // held nodes (−1) and the lower half
-        entries.emplace_back(row, column, weight * e.volume * e.gradient.row(a).dot(e.gradient.row(b)));
+        entries.emplace_back(row, column, value);
       }
     }
   }
@@ -137,7 +154,7 @@ void PressurePoisson::assemble(const std::vector<Eigen::Vector3d>& nodes, const 
   if (!same_pattern) {
     if (cholmod_->factor) cholmod_free_factor(&cholmod_->factor, &c);
     cholmod_->factor = cholmod_analyze(&a, &c);
-    if (!cholmod_->factor) throw std::runtime_error("PressurePoisson: CHOLMOD analysis failed (status " + std::to_string(c.status) + ")");
+    if (!cholmod_->factor) throw std::runtime_error("LaplaceSystem: CHOLMOD analysis failed (status " + std::to_string(c.status) + ")");
     pattern_outer_.assign(k.outerIndexPtr(), k.outerIndexPtr() + n + 1);
     pattern_inner_.assign(k.innerIndexPtr(), k.innerIndexPtr() + k.nonZeros());
     ++analyses_;
@@ -148,25 +165,36 @@ void PressurePoisson::assemble(const std::vector<Eigen::Vector3d>& nodes, const 
   timings_.factorise_s = seconds_since(start);
   ++factorisations_;
   if (c.status == CHOLMOD_NOT_POSDEF)
-    throw std::runtime_error("PressurePoisson: the Laplacian is not positive definite at column " + std::to_string(cholmod_->factor->minor) +
+    throw std::runtime_error("LaplaceSystem: the Laplacian is not positive definite at column " + std::to_string(cholmod_->factor->minor) +
                              " (degenerate tetrahedra?)");
-  if (c.status < CHOLMOD_OK) throw std::runtime_error("PressurePoisson: CHOLMOD factorisation failed (status " + std::to_string(c.status) + ")");
+  if (c.status < CHOLMOD_OK) throw std::runtime_error("LaplaceSystem: CHOLMOD factorisation failed (status " + std::to_string(c.status) + ")");
   factorised_nodes_ = nodes;
   factorised_tetrahedra_ = tetrahedra;
-  factorised_held_ = held_at_zero;
+  factorised_held_ = held;
   factorised_weights_ = weights;
+  factorised_shift_ = mass_shift;
 }
 
-std::vector<double> PressurePoisson::solve(const std::vector<double>& rhs) const
+std::vector<double> LaplaceSystem::solve(const std::vector<double>& rhs, const std::vector<double>& held_values) const
 {
+  if (!held_values.empty() && held_values.size() != rhs.size())
+    throw std::invalid_argument("LaplaceSystem::solve: " + std::to_string(held_values.size()) + " held values for " +
+                                std::to_string(rhs.size()) + " nodes");
   if (rhs.size() != unknown_of_node_.size())
-    throw std::invalid_argument("PressurePoisson::solve: " + std::to_string(rhs.size()) + " values for " +
+    throw std::invalid_argument("LaplaceSystem::solve: " + std::to_string(rhs.size()) + " values for " +
                                 std::to_string(unknown_of_node_.size()) + " nodes");
-  if (unknown_node_.empty()) return std::vector<double>(rhs.size(), 0.0);
+  std::vector<double> x(rhs.size(), 0.0);
+  if (!held_values.empty())
+    for (std::size_t i = 0; i < x.size(); ++i)
+      if (unknown_of_node_[i] < 0) x[i] = held_values[i];
+  if (unknown_node_.empty()) return x;
   const auto start = std::chrono::steady_clock::now();
   cholmod_common& c = cholmod_->common;
   std::vector<double> b(unknown_node_.size());
   for (std::size_t u = 0; u < b.size(); ++u) b[u] = rhs[static_cast<std::size_t>(unknown_node_[u])];
+  if (!held_values.empty())
+    for (std::size_t q = 0; q < held_coupling_row_.size(); ++q)
+      b[static_cast<std::size_t>(held_coupling_row_[q])] -= held_coupling_value_[q] * held_values[static_cast<std::size_t>(held_coupling_node_[q])];
   cholmod_dense bd{};
   bd.nrow = b.size();
   bd.ncol = 1;
@@ -175,14 +203,13 @@ std::vector<double> PressurePoisson::solve(const std::vector<double>& rhs) const
   bd.x = b.data();
   bd.xtype = CHOLMOD_REAL;
   bd.dtype = CHOLMOD_DOUBLE;
-  cholmod_dense* x = cholmod_solve(CHOLMOD_A, cholmod_->factor, &bd, &c);
-  if (!x) throw std::runtime_error("PressurePoisson: CHOLMOD solve failed (status " + std::to_string(c.status) + ")");
-  std::vector<double> p(rhs.size(), 0.0);
-  const double* values = static_cast<const double*>(x->x);
-  for (std::size_t u = 0; u < b.size(); ++u) p[static_cast<std::size_t>(unknown_node_[u])] = values[u];
-  cholmod_free_dense(&x, &c);
-  timings_.solve_s = seconds_since(start);
-  return p;
+  cholmod_dense* solution = cholmod_solve(CHOLMOD_A, cholmod_->factor, &bd, &c);
+  if (!solution) throw std::runtime_error("LaplaceSystem: CHOLMOD solve failed (status " + std::to_string(c.status) + ")");
+  const double* values = static_cast<const double*>(solution->x);
+  for (std::size_t u = 0; u < b.size(); ++u) x[static_cast<std::size_t>(unknown_node_[u])] = values[u];
+  cholmod_free_dense(&solution, &c);
+  timings_.solve_s += seconds_since(start);
+  return x;
 }
 
 }  // namespace millsim::pfem

@@ -1,0 +1,190 @@
+#include "fluid_domain.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace millsim::pfem {
+
+namespace {
+
+// Mean ratio η = 12·(3|V|)^⅔ / Σ l² of a tetrahedron, signed by its volume
+// (negative: inverted).
+double mean_ratio(const std::vector<Eigen::Vector3d>& x, const std::array<int, 4>& t)
+{
+  const auto p = [&](int k) -> const Eigen::Vector3d& { return x[static_cast<std::size_t>(t[static_cast<std::size_t>(k)])]; };
+  const double volume = (p(1) - p(0)).cross(p(2) - p(0)).dot(p(3) - p(0)) / 6;
+  double edges = 0;
+  for (int a = 0; a < 4; ++a)
+    for (int b = a + 1; b < 4; ++b) edges += (p(a) - p(b)).squaredNorm();
+  const double eta = 12 * std::cbrt(9 * volume * volume) / edges;
+  return volume > 0 ? eta : -eta;
+}
+
+template <class T>
+void erase_flagged(std::vector<T>& field, const std::vector<char>& remove)
+{
+  if (field.empty()) return;
+  std::size_t kept = 0;
+  for (std::size_t a = 0; a < field.size(); ++a)
+    if (!remove[a]) field[kept++] = field[a];
+  field.resize(kept);
+}
+
+int slip_planes(const FluidNodes& nodes, std::size_t a)
+{
+  auto on = [&](const std::vector<Eigen::Vector3d>& normals) { return !normals.empty() && normals[a].squaredNorm() > 0 ? 1 : 0; };
+  return on(nodes.slip_normal) + on(nodes.second_slip_normal);
+}
+
+}  // namespace
+
+FluidDomain::FluidDomain(FluidNodes nodes, std::vector<double> spacing, Fluid fluid, FluidDomainSettings settings)
+  : nodes_(std::move(nodes)), spacing_(std::move(spacing)), fluid_(fluid), settings_(settings)
+{
+  if (spacing_.size() != nodes_.size())
+    throw std::invalid_argument("FluidDomain: " + std::to_string(nodes_.size()) + " nodes but " + std::to_string(spacing_.size()) + " spacings");
+  remesh();
+}
+
+bool FluidDomain::too_close(std::size_t a, std::size_t b) const
+{
+  const double limit = settings_.merge_distance * std::min(spacing_[a], spacing_[b]);
+  return (nodes_.position[a] - nodes_.position[b]).squaredNorm() < limit * limit;
+}
+
+void FluidDomain::merge_close_nodes()
+{
+  // Close pairs are edges of the present mesh (nearest neighbours are
+  // Delaunay edges, and close ones pass the alpha test).
+  std::vector<char> remove(nodes_.size(), 0);
+  bool any = false;
+  for (const auto& t : mesh_.tetrahedra)
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j) {
+        const auto a = static_cast<std::size_t>(t[static_cast<std::size_t>(i)]), b = static_cast<std::size_t>(t[static_cast<std::size_t>(j)]);
+        if (remove[a] || remove[b] || !too_close(a, b)) continue;
+        if (nodes_.wall[a] && nodes_.wall[b]) continue;  // walls stay where they are
+        std::size_t victim = std::max(a, b);
+        if (nodes_.wall[a] != nodes_.wall[b])
+          victim = nodes_.wall[a] ? b : a;
+        else if (slip_planes(nodes_, a) != slip_planes(nodes_, b))
+          victim = slip_planes(nodes_, a) > slip_planes(nodes_, b) ? b : a;
+        remove[victim] = 1;
+        any = true;
+      }
+  if (!any) return;
+  for (char r : remove) removed_nodes_ += r;
+  erase_flagged(nodes_.position, remove);
+  erase_flagged(nodes_.velocity, remove);
+  erase_flagged(nodes_.pressure, remove);
+  erase_flagged(nodes_.wall, remove);
+  erase_flagged(nodes_.wall_velocity, remove);
+  erase_flagged(nodes_.volume_force, remove);
+  erase_flagged(nodes_.fixed, remove);
+  erase_flagged(nodes_.slip_normal, remove);
+  erase_flagged(nodes_.second_slip_normal, remove);
+  erase_flagged(nodes_.outflow, remove);
+  erase_flagged(spacing_, remove);
+}
+
+bool FluidDomain::stretched(const std::array<int, 4>& t) const
+{
+  double h = 0;
+  for (int a : t) h += 0.25 * spacing_[static_cast<std::size_t>(a)];
+  const auto x = [&](int k) -> const Eigen::Vector3d& { return nodes_.position[static_cast<std::size_t>(t[static_cast<std::size_t>(k)])]; };
+  const double volume = (x(1) - x(0)).cross(x(2) - x(0)).dot(x(3) - x(0)) / 6;
+  return volume > settings_.refine_volume * h * h * h / 6;
+}
+
+void FluidDomain::refine_stretched_tetrahedra()
+{
+  // Each stretched tetrahedron of the present mesh gets a node at its
+  // centroid, with the means of its nodes' velocity, pressure and spacing.
+  const bool has_pressure = nodes_.pressure.size() == nodes_.size();
+  const std::size_t existing = nodes_.size();
+  for (const auto& t : mesh_.tetrahedra) {
+    if (!stretched(t)) continue;
+    double h = 0;
+    for (int a : t) h += 0.25 * spacing_[static_cast<std::size_t>(a)];
+    Eigen::Vector3d position = Eigen::Vector3d::Zero(), velocity = Eigen::Vector3d::Zero(), force = Eigen::Vector3d::Zero();
+    double pressure = 0;
+    for (int a : t) {
+      const auto i = static_cast<std::size_t>(a);
+      position += 0.25 * nodes_.position[i];
+      velocity += 0.25 * nodes_.velocity[i];
+      if (has_pressure) pressure += 0.25 * nodes_.pressure[i];
+      if (!nodes_.volume_force.empty()) force += 0.25 * nodes_.volume_force[i];
+    }
+    nodes_.position.push_back(position);
+    nodes_.velocity.push_back(velocity);
+    if (has_pressure) nodes_.pressure.push_back(pressure);
+    nodes_.wall.push_back(0);
+    if (!nodes_.wall_velocity.empty()) nodes_.wall_velocity.push_back(Eigen::Vector3d::Zero());
+    if (!nodes_.volume_force.empty()) nodes_.volume_force.push_back(force);
+    if (!nodes_.fixed.empty()) nodes_.fixed.push_back(0);
+    if (!nodes_.slip_normal.empty()) nodes_.slip_normal.push_back(Eigen::Vector3d::Zero());
+    if (!nodes_.second_slip_normal.empty()) nodes_.second_slip_normal.push_back(Eigen::Vector3d::Zero());
+    if (!nodes_.outflow.empty()) nodes_.outflow.push_back(0);
+    spacing_.push_back(h);
+  }
+  added_nodes_ += static_cast<long long>(nodes_.size() - existing);
+}
+
+void FluidDomain::remesh()
+{
+  // Refinement first: it only appends nodes, so the present mesh's node
+  // indices, which the merge reads, stay valid.
+  refine_stretched_tetrahedra();
+  merge_close_nodes();
+  mesh_ = geometry::alpha_mesh(nodes_.position, spacing_, settings_.alpha, settings_.threads, nodes_.wall);
+  meshed_position_ = nodes_.position;
+  meshed_quality_.resize(mesh_.tetrahedra.size());
+  for (std::size_t e = 0; e < mesh_.tetrahedra.size(); ++e) meshed_quality_[e] = mean_ratio(nodes_.position, mesh_.tetrahedra[e]);
+  ++remeshes_;
+}
+
+bool FluidDomain::mesh_is_stale() const
+{
+  for (std::size_t a = 0; a < nodes_.size(); ++a) {
+    const double limit = settings_.remesh_displacement * spacing_[a];
+    if ((nodes_.position[a] - meshed_position_[a]).squaredNorm() > limit * limit) return true;
+  }
+  for (std::size_t e = 0; e < mesh_.tetrahedra.size(); ++e) {
+    const auto& t = mesh_.tetrahedra[e];
+    if (mean_ratio(nodes_.position, t) < settings_.quality_drop * meshed_quality_[e]) return true;
+    if (stretched(t)) return true;
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j)
+        if (too_close(static_cast<std::size_t>(t[static_cast<std::size_t>(i)]), static_cast<std::size_t>(t[static_cast<std::size_t>(j)])))
+          return true;
+  }
+  return false;
+}
+
+FluidDomainReport FluidDomain::advance(double dt, const Eigen::Vector3d& gravity)
+{
+  FluidDomainReport report;
+  if (mesh_is_stale()) {
+    const auto start = std::chrono::steady_clock::now();
+    const double before = volume();
+    remesh();
+    report.remesh_volume_change = volume() - before;
+    report.remeshed = true;
+    report.remesh_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  report.step = step_.advance(nodes_, mesh_, fluid_, gravity, dt);
+  report.volume = volume();
+  // Lumped: V/4 of each tetrahedron to each of its nodes.
+  for (const auto& t : mesh_.tetrahedra) {
+    const auto x = [&](int k) -> const Eigen::Vector3d& { return nodes_.position[static_cast<std::size_t>(t[static_cast<std::size_t>(k)])]; };
+    const double quarter_volume = (x(1) - x(0)).cross(x(2) - x(0)).dot(x(3) - x(0)) / 24;
+    for (int a : t) report.kinetic_energy += 0.5 * fluid_.density * quarter_volume * nodes_.velocity[static_cast<std::size_t>(a)].squaredNorm();
+  }
+  return report;
+}
+
+}  // namespace millsim::pfem

@@ -1,0 +1,90 @@
+#pragma once
+// A body of PFEM fluid through time (paper Sec. 3.2.2): its nodes, their
+// mesh and the fractional step, remeshed when the mesh needs it rather than
+// every step:
+//
+//   - a node has moved more than `remesh_displacement` of its spacing since
+//     the mesh was built (the alpha shape, and with it the free surface,
+//     would go stale: a node leaving or joining the fluid), or
+//   - a tetrahedron has inverted, or its shape quality (the mean ratio
+//     η = 12·(3|V|)^⅔ / Σ l², 1 for the regular tetrahedron, 0 flat) has
+//     fallen below `quality_drop` of what it had when meshed (Delaunay's
+//     own slivers start low, so the test is relative), or
+//   - two nodes of a tetrahedron have come closer than `merge_distance` of
+//     their spacing: one of them is removed before remeshing (the wall node
+//     is kept, then the one on more slip planes, then the lower index), as
+//     nodes that converge (fluid sliding into a corner) would otherwise
+//     drive the step towards zero, or
+//   - a tetrahedron has grown past `refine_volume` times h³/6 (a lattice
+//     cell's tetrahedron): it gets a node at its centroid before remeshing,
+//     so that a spreading, thinning flow keeps its resolution instead of
+//     stretching until the alpha shape drops its tetrahedra (and volume).
+//     Volume, not edge length or circumradius: Delaunay's slivers have long
+//     edges and large circumspheres but no volume.
+// Removing nodes renumbers the others: indices into nodes() hold until
+// the next remesh only.
+//
+// Wall nodes are passed to the alpha shape as solid: a tetrahedron of wall
+// nodes only is dropped.
+
+#include "fractional_step.hpp"
+
+namespace millsim::pfem {
+
+struct FluidDomainSettings {
+  double alpha = 1.3;                 // alpha-shape factor (geometry/alpha_mesh)
+  double remesh_displacement = 0.25;  // of the node's spacing
+  double quality_drop = 0.5;          // remesh below this fraction of the meshed quality
+  double merge_distance = 0.3;        // of the spacing: closer nodes are merged (one removed)
+  double refine_volume = 1.6;         // of a lattice tetrahedron's h³/6: larger ones get a node at the centroid
+  geometry::DelaunayThreads threads = geometry::DelaunayThreads::one;
+};
+
+struct FluidDomainReport {
+  FluidStepReport step;
+  bool remeshed = false;    // before this step
+  double volume = 0;        // m³, of the fluid tetrahedra after the step
+  double kinetic_energy = 0;  // J, lumped, after the step
+  double remesh_s = 0;      // wall time of the remesh (0 without one)
+  double remesh_volume_change = 0;  // m³, the fluid volume the remesh added (the alpha shape's, and merging's)
+};
+
+class FluidDomain {
+public:
+  // spacing: per node, m (the alpha shape's h). Throws std::invalid_argument
+  // for sizes that do not match.
+  FluidDomain(FluidNodes nodes, std::vector<double> spacing, Fluid fluid, FluidDomainSettings settings = {});
+
+  FluidDomainReport advance(double dt, const Eigen::Vector3d& gravity);
+
+  const FluidNodes& nodes() const { return nodes_; }
+  const geometry::AlphaMesh& mesh() const { return mesh_; }
+  const Fluid& fluid() const { return fluid_; }
+  int remeshes() const { return remeshes_; }
+  long long removed_nodes() const { return removed_nodes_; }  // merged away so far
+  long long added_nodes() const { return added_nodes_; }      // inserted so far
+  double volume() const { return mesh_.volume(nodes_.position); }
+  // The limits of the present state (FractionalStep::limits), for the first step.
+  FluidStepReport limits() { return step_.limits(nodes_, mesh_, fluid_); }
+
+private:
+  bool mesh_is_stale() const;
+  bool too_close(std::size_t a, std::size_t b) const;
+  bool stretched(const std::array<int, 4>& tetrahedron) const;
+  void merge_close_nodes();
+  void refine_stretched_tetrahedra();
+  void remesh();
+
+  FluidNodes nodes_;
+  std::vector<double> spacing_;
+  Fluid fluid_;
+  FluidDomainSettings settings_;
+  geometry::AlphaMesh mesh_;
+  FractionalStep step_;
+  std::vector<Eigen::Vector3d> meshed_position_;  // where the nodes were when meshed
+  std::vector<double> meshed_quality_;            // per tetrahedron, when meshed
+  int remeshes_ = 0;
+  long long removed_nodes_ = 0, added_nodes_ = 0;
+};
+
+}  // namespace millsim::pfem

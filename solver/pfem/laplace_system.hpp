@@ -1,0 +1,85 @@
+#pragma once
+// The symmetric positive definite P1 systems of the fractional step, on the
+// fluid tetrahedra, factorised by CHOLMOD:
+//
+//   A_ab = Σ_e w_e·V_e·∇N_a·∇N_b + s·m_a·δ_ab,   m_a = Σ_e V_e/4 (lumped)
+//
+// the pressure Poisson equation (paper Eq. 9: s = 0, p = 0 held on the free
+// surface and outflow, walls the natural Neumann boundary) and the implicit
+// viscous predictor (w_e = μ_e, s = ρ/Δt, the wall nodes held at the wall's
+// velocity, one component at a time).
+//
+// The symbolic analysis (fill-reducing ordering, elimination tree) depends
+// only on the matrix pattern, so it is kept while the mesh connectivity and
+// the held nodes stay the same (between remeshes) and redone after a change;
+// each assembly refactorises numerically (the node positions move), unless
+// the nodes, tetrahedra, held nodes, weights and shift are all unchanged
+// since the last factorisation (a fixed, Eulerian mesh), when the factor is
+// reused as is.
+
+#include <Eigen/Core>
+
+#include <array>
+#include <memory>
+#include <vector>
+
+namespace millsim::pfem {
+
+// One node of each connected piece of the tetrahedra that has no held
+// node: with s = 0 the system of such a piece is singular (p fixed only up
+// to a constant). Told from the connectivity, not from a pivot, which
+// round-off can leave just positive.
+std::vector<int> pieces_without_held_node(std::size_t node_count, const std::vector<std::array<int, 4>>& tetrahedra, const std::vector<char>& held);
+
+class LaplaceSystem {
+public:
+  LaplaceSystem();
+  ~LaplaceSystem();
+  LaplaceSystem(const LaplaceSystem&) = delete;
+  LaplaceSystem& operator=(const LaplaceSystem&) = delete;
+
+  // Assembles and factorises A. held: per node, 1 where the value is
+  // prescribed. weights: per tetrahedron, w_e ≥ 0 (empty: 1). Nodes in no
+  // tetrahedron carry no unknown. Throws std::runtime_error when A is
+  // singular: with s = 0, a fluid region with no held node (a closed box full
+  // of fluid with no free surface and no outflow fixes p only up to a
+  // constant).
+  void assemble(const std::vector<Eigen::Vector3d>& nodes, const std::vector<std::array<int, 4>>& tetrahedra, const std::vector<char>& held,
+                const std::vector<double>& weights = {}, double mass_shift = 0);
+
+  // x with A·x = rhs at the unknown nodes (rhs per node, in the units of
+  // A·x; entries of held and mesh-free nodes are ignored) and x =
+  // held_values at the held nodes (per node; empty: 0), 0 at mesh-free ones.
+  std::vector<double> solve(const std::vector<double>& rhs, const std::vector<double>& held_values = {}) const;
+
+  int unknowns() const { return static_cast<int>(unknown_node_.size()); }
+  int analyses() const { return analyses_; }            // symbolic analyses so far
+  int factorisations() const { return factorisations_; }  // numerical factorisations so far
+
+  struct Timings {
+    double assemble_s = 0, analyse_s = 0, factorise_s = 0;
+    mutable double solve_s = 0;  // of the solves since the assembly
+  };
+  const Timings& last_timings() const { return timings_; }
+
+private:
+  struct Cholmod;
+  std::unique_ptr<Cholmod> cholmod_;
+  std::vector<int> unknown_of_node_;  // −1: held or mesh-free
+  // A's entries between an unknown (row) and a held node (its node index),
+  // which move to the right-hand side with the held value.
+  std::vector<int> held_coupling_row_, held_coupling_node_;
+  std::vector<double> held_coupling_value_;
+  std::vector<int> unknown_node_;     // node of each unknown
+  std::vector<int> pattern_outer_, pattern_inner_;  // of the factorised matrix
+  // What the current factor was computed from.
+  std::vector<Eigen::Vector3d> factorised_nodes_;
+  std::vector<std::array<int, 4>> factorised_tetrahedra_;
+  std::vector<char> factorised_held_;
+  std::vector<double> factorised_weights_;
+  double factorised_shift_ = 0;
+  int analyses_ = 0, factorisations_ = 0;
+  Timings timings_;
+};
+
+}  // namespace millsim::pfem

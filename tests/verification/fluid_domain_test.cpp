@@ -1,0 +1,71 @@
+// The fluid through time (solver/pfem/fluid_domain): remeshing only when
+// the mesh needs it, and merging nodes that come too close.
+
+#include "fluid_lattice.hpp"
+
+#include "solver/pfem/fluid_domain.hpp"
+
+#include <gtest/gtest.h>
+
+namespace millsim::pfem {
+namespace {
+
+// A 10 × 10 × 10 cm box of water on a 2 cm lattice, open at the top, walls
+// on the sides and the floor.
+FluidNodes water_box()
+{
+  testing::FluidLattice lattice({6, 6, 6}, 0.02);
+  for (std::size_t a = 0; a < lattice.nodes.size(); ++a) {
+    const auto at = lattice.at(a);
+    lattice.nodes.wall[a] = at.i == 0 || at.j == 0 || at.i == 5 || at.j == 5 || at.k == 0;
+  }
+  return lattice.nodes;
+}
+
+TEST(FluidDomain, WaterAtRestIsMeshedOnceAndStaysHydrostatic)
+{
+  FluidNodes nodes = water_box();
+  const std::size_t count = nodes.size();
+  FluidDomain water(std::move(nodes), std::vector<double>(count, 0.02), Fluid::newtonian(1000.0, 1.052e-3));
+  const double volume = water.volume();
+  for (int s = 0; s < 50; ++s) water.advance(1e-3, Eigen::Vector3d(0, 0, -9.81));
+  // Nothing moves, so the mesh built at the start is never stale.
+  EXPECT_EQ(water.remeshes(), 1);
+  EXPECT_EQ(water.volume(), volume);
+  for (std::size_t a = 0; a < water.nodes().size(); ++a)
+    // P1 holds the linear hydrostatic field: round-off only (1e-9 Pa of
+    // 981). The wall nodes along the box's bottom edges are in no
+    // tetrahedron (those of wall nodes only are dropped) and carry none.
+    if (water.mesh().in_fluid[a]) {
+      EXPECT_NEAR(water.nodes().pressure[a], 1000.0 * 9.81 * (0.1 - water.nodes().position[a].z()), 1e-9) << a;
+    }
+}
+
+TEST(FluidDomain, NodesCloserThanTheMergeDistanceAreMerged)
+{
+  // One interior node moved to 0.2·h of its neighbour (the merge distance is
+  // 0.3·h): the first step finds the mesh stale, removes one of the two and
+  // remeshes; the wall node of a close wall–interior pair is the one kept.
+  FluidNodes nodes = water_box();
+  const std::size_t count = nodes.size();
+  testing::FluidLattice lattice({6, 6, 6}, 0.02);
+  const std::size_t interior = lattice.index(2, 2, 2), next_to_wall = lattice.index(1, 2, 3);
+  nodes.position[interior] += Eigen::Vector3d(0.8 * 0.02, 0, 0);  // 0.2·h from node (3, 2, 2)
+  nodes.position[next_to_wall] -= Eigen::Vector3d(0.8 * 0.02, 0, 0);  // 0.2·h from the wall node (0, 2, 3)
+  const Eigen::Vector3d wall_node = nodes.position[lattice.index(0, 2, 3)];
+  FluidDomain water(std::move(nodes), std::vector<double>(count, 0.02), Fluid::newtonian(1000.0, 1.052e-3));
+  EXPECT_EQ(water.removed_nodes(), 0);
+  water.advance(1e-4, Eigen::Vector3d(0, 0, -9.81));
+  EXPECT_EQ(water.removed_nodes(), 2);
+  // (Moving a node by 0.8·h also stretches its old neighbours' tetrahedra
+  // past the refinement volume, which adds centroid nodes.)
+  EXPECT_EQ(water.nodes().size(), count - 2 + static_cast<std::size_t>(water.added_nodes()));
+  EXPECT_EQ(water.remeshes(), 2);
+  bool wall_kept = false;
+  for (std::size_t a = 0; a < water.nodes().size(); ++a)
+    wall_kept = wall_kept || (water.nodes().wall[a] && (water.nodes().position[a] - wall_node).norm() < 1e-12);
+  EXPECT_TRUE(wall_kept);
+}
+
+}  // namespace
+}  // namespace millsim::pfem
