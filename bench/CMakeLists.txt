@@ -13,6 +13,7 @@ millsim_benchmark(bench_motion_integration motion_integration_bench.cpp)
 millsim_benchmark(bench_contact contact_bench.cpp)
 millsim_benchmark(bench_mesh_contact mesh_contact_bench.cpp)
 millsim_benchmark(bench_alpha_mesh alpha_mesh_bench.cpp)
+millsim_benchmark(bench_fluid_step fluid_step_bench.cpp)
 
 add_executable(time_step_study accuracy/time_step_study.cpp)
 target_link_libraries(time_step_study PRIVATE millsim_solver millsim_warnings)

@@ -203,7 +203,14 @@ FluidStepReport FractionalStep::advance(FluidNodes& nodes, const geometry::Alpha
   // one of its nodes is held as the gauge.
   for (const int a : pieces_without_held_node(n, tetrahedra, held_)) held_[node(a)] = 1;
 
-  if (nodes.pressure.size() != n) {
+  if (nodes.pressure.size() == n) {
+    // Where p is held, pⁿ is 0 too: a node the remesh has just put on the
+    // free surface would otherwise keep its old pressure in the predictor's
+    // ∇pⁿ while δp = 0 there, and the step would apply a pressure the
+    // boundary condition denies.
+    for (std::size_t a = 0; a < n; ++a)
+      if (held_[a]) nodes.pressure[a] = 0;
+  } else {
     // No pressure yet: the one in balance with the body forces, from
     // ∫∇N_a·∇p dV = ∫∇N_a·(ρ·g + f) dV (the weak form of ∇p = ρ·g + f, whose
     // wall condition ∂p/∂n = (ρ·g + f)·n is natural) with p = 0 where held:
@@ -226,12 +233,14 @@ FluidStepReport FractionalStep::advance(FluidNodes& nodes, const geometry::Alpha
   explicit_terms(nodes, mesh, fluid, report);
   rhs_.resize(n);
   held_values_.resize(n);
+  guess_.resize(n);
   nodal_pressure_forces(tetrahedra, nodes.pressure);
   // (ρ/Δt)·M_L·u* + K_μ·u* = (ρ/Δt)·M_L·uⁿ + F − ∫N_a ∇pⁿ dV + M_L·(ρ·g + f),
   // K_μ = Σ_e μ_e·V_e·∇N_a·∇N_b the implicit half of the viscous stress (so
   // no viscous step limit: Delaunay's slivers would make an explicit one
-  // arbitrarily small), F the explicit forces; one factorisation, a solve
-  // per component, walls held at their velocity.
+  // arbitrarily small), F the explicit forces; one matrix, a solve per
+  // component, walls held at their velocity: conjugate gradients started
+  // from uⁿ, since ρ·M_L/Δt dominates the diagonal.
   viscous_.assemble(nodes.position, tetrahedra, nodes.wall, viscosity_, rho / dt);
   predicted_.resize(n);
   for (int c = 0; c < 3; ++c) {
@@ -239,16 +248,15 @@ FluidStepReport FractionalStep::advance(FluidNodes& nodes, const geometry::Alpha
       rhs_[a] = lumped_[a] * (rho / dt * nodes.velocity[a][c] + rho * gravity[c] + at_or(nodes.volume_force, a, zero)[c]) + forces_[a][c] -
                 pressure_forces_[a][c];
       held_values_[a] = at_or(nodes.wall_velocity, a, zero)[c];
+      guess_[a] = nodes.velocity[a][c];
     }
-    const std::vector<double> component = viscous_.solve(rhs_, held_values_);
+    const std::vector<double> component = viscous_.solve(rhs_, held_values_, guess_);
     for (std::size_t a = 0; a < n; ++a) predicted_[a][c] = component[a];
   }
   for (std::size_t a = 0; a < n; ++a) {
     if (nodes.wall[a]) continue;
-    if (!mesh.in_fluid[a])
-      predicted_[a] = nodes.velocity[a] + dt * gravity;  // a free node: ballistic
-    else
-      project_slip(a, predicted_[a]);
+    if (!mesh.in_fluid[a]) predicted_[a] = nodes.velocity[a] + dt * gravity;  // a free node: ballistic,
+    project_slip(a, predicted_[a]);                                          // but still on its slip planes
   }
 
   // 2. Pressure increment, stabilised by orthogonal sub-scales (Codina

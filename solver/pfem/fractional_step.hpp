@@ -98,6 +98,10 @@ private:
 
 class FractionalStep {
 public:
+  // pressure: how the pressure Poisson equation is solved (the viscous
+  // predictor always uses conjugate gradients); bench_fluid_step times both.
+  explicit FractionalStep(LinearSolver pressure = LinearSolver::conjugate_gradients) : poisson_(pressure) {}
+
   // Throws std::invalid_argument for per-node arrays of the wrong size,
   // FluidDivergence when the step leaves a non-finite value.
   FluidStepReport advance(FluidNodes& nodes, const geometry::AlphaMesh& mesh, const Fluid& fluid, const Eigen::Vector3d& gravity, double dt);
@@ -117,11 +121,11 @@ private:
   void nodal_pressure_forces(const std::vector<std::array<int, 4>>& tetrahedra, const std::vector<double>& p);
 
   LaplaceSystem poisson_;  // keeps its symbolic analysis between steps on one mesh
-  LaplaceSystem viscous_;  // the implicit viscous predictor, likewise
+  LaplaceSystem viscous_{LinearSolver::conjugate_gradients};  // the implicit viscous predictor: diagonally dominant
   // Scratch, kept between steps so that a step allocates nothing once sized.
   std::vector<P1Tetrahedron> elements_;
   std::vector<char> held_;
-  std::vector<double> lumped_, rhs_, held_values_;
+  std::vector<double> lumped_, rhs_, held_values_, guess_;
   std::vector<double> viscosity_, convective_speed_, weights_;  // per tetrahedron
   std::vector<Eigen::Vector3d> forces_, pressure_forces_, predicted_, projection_;
 };

@@ -2,6 +2,7 @@
 
 #include "p1_tetrahedron.hpp"
 
+#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/Sparse>
 #include <cholmod.h>
 
@@ -21,6 +22,11 @@ struct LaplaceSystem::Cholmod {
     if (factor) cholmod_free_factor(&factor, &common);
     cholmod_finish(&common);
   }
+};
+
+struct LaplaceSystem::Sparse {
+  Eigen::SparseMatrix<double, Eigen::ColMajor, int> matrix;  // upper triangle
+  Eigen::ConjugateGradient<Eigen::SparseMatrix<double, Eigen::ColMajor, int>, Eigen::Upper> cg;
 };
 
 namespace {
@@ -59,7 +65,11 @@ double seconds_since(std::chrono::steady_clock::time_point start)
 
 }  // namespace
 
-LaplaceSystem::LaplaceSystem() : cholmod_(std::make_unique<Cholmod>()) {}
+LaplaceSystem::LaplaceSystem(LinearSolver solver)
+  : solver_(solver), cholmod_(std::make_unique<Cholmod>()), sparse_(std::make_unique<Sparse>())
+{
+  sparse_->cg.setTolerance(1e-10);
+}
 LaplaceSystem::~LaplaceSystem() = default;
 
 void LaplaceSystem::assemble(const std::vector<Eigen::Vector3d>& nodes, const std::vector<std::array<int, 4>>& tetrahedra,
@@ -75,61 +85,111 @@ void LaplaceSystem::assemble(const std::vector<Eigen::Vector3d>& nodes, const st
     throw std::runtime_error("LaplaceSystem: the Laplacian is singular: a fluid region has no node held at p = 0 "
                              "(no free surface, no outflow)");
   auto start = std::chrono::steady_clock::now();
-  if (cholmod_->factor && nodes == factorised_nodes_ && tetrahedra == factorised_tetrahedra_ && held == factorised_held_ &&
+  if (ready_ && nodes == factorised_nodes_ && tetrahedra == factorised_tetrahedra_ && held == factorised_held_ &&
       weights == factorised_weights_ && mass_shift == factorised_shift_) {
     timings_ = Timings{};  // the same matrix: the factor stands
     return;
   }
   timings_ = Timings{};
-  unknown_of_node_.assign(nodes.size(), -1);
-  unknown_node_.clear();
-  for (const auto& t : tetrahedra)
-    for (int a : t)
-      if (!held[static_cast<std::size_t>(a)] && unknown_of_node_[static_cast<std::size_t>(a)] < 0) {
-        unknown_of_node_[static_cast<std::size_t>(a)] = static_cast<int>(unknown_node_.size());
-        unknown_node_.push_back(a);
-      }
+  // The matrix's structure depends only on the tetrahedra and the held
+  // nodes: when both are as at the last assembly (the nodes have only
+  // moved), the values are summed straight into the stored pattern, with no
+  // triplets to sort.
+  const bool same_structure = ready_ && tetrahedra == factorised_tetrahedra_ && held == factorised_held_;
+  ready_ = false;
+  if (!same_structure) {
+    unknown_of_node_.assign(nodes.size(), -1);
+    unknown_node_.clear();
+    for (const auto& t : tetrahedra)
+      for (int a : t)
+        if (!held[static_cast<std::size_t>(a)] && unknown_of_node_[static_cast<std::size_t>(a)] < 0) {
+          unknown_of_node_[static_cast<std::size_t>(a)] = static_cast<int>(unknown_node_.size());
+          unknown_node_.push_back(a);
+        }
+  }
   const int n = unknowns();
   if (n == 0) {  // every node held (or no mesh): p = 0, nothing to factorise
     if (cholmod_->factor) cholmod_free_factor(&cholmod_->factor, &cholmod_->common);
     pattern_outer_.clear();
     pattern_inner_.clear();
-    timings_ = Timings{};
     return;
   }
 
-  // Upper triangle only (CHOLMOD reads a symmetric matrix from one half);
-  // the entries between unknowns and held nodes kept aside.
-  std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(tetrahedra.size() * 10);
-  held_coupling_row_.clear();
-  held_coupling_node_.clear();
-  held_coupling_value_.clear();
-  for (std::size_t index = 0; index < tetrahedra.size(); ++index) {
-    const auto& t = tetrahedra[index];
-    const double weight = weights.empty() ? 1.0 : weights[index];
-    const P1Tetrahedron e = p1_tetrahedron({nodes[static_cast<std::size_t>(t[0])], nodes[static_cast<std::size_t>(t[1])],
-                                            nodes[static_cast<std::size_t>(t[2])], nodes[static_cast<std::size_t>(t[3])]});
-    for (int a = 0; a < 4; ++a) {
-      const int row = unknown_of_node_[static_cast<std::size_t>(t[a])];
-      if (row < 0) continue;
-      for (int b = 0; b < 4; ++b) {
-        const int column = unknown_of_node_[static_cast<std::size_t>(t[b])];
-        const double value = weight * e.volume * e.gradient.row(a).dot(e.gradient.row(b)) + (a == b ? mass_shift * e.volume / 4 : 0.0);
-        if (column < 0 && held[static_cast<std::size_t>(t[b])]) {
-          held_coupling_row_.push_back(row);
-          held_coupling_node_.push_back(t[b]);
-          held_coupling_value_.push_back(value);
-        }
-        if (column < row) continue;  // held nodes (−1) and the lower half
-        entries.emplace_back(row, column, value);
+  // Every entry of every tetrahedron: (tetrahedron, a, b, row, column, value),
+  // column −1 for a held node.
+  auto for_each_entry = [&](auto&& use) {
+    for (std::size_t index = 0; index < tetrahedra.size(); ++index) {
+      const auto& t = tetrahedra[index];
+      const double weight = weights.empty() ? 1.0 : weights[index];
+      const P1Tetrahedron e = p1_tetrahedron({nodes[static_cast<std::size_t>(t[0])], nodes[static_cast<std::size_t>(t[1])],
+                                              nodes[static_cast<std::size_t>(t[2])], nodes[static_cast<std::size_t>(t[3])]});
+      for (int a = 0; a < 4; ++a) {
+        const int row = unknown_of_node_[static_cast<std::size_t>(t[a])];
+        if (row < 0) continue;
+        for (int b = 0; b < 4; ++b)
+          use(index, a, b, row, unknown_of_node_[static_cast<std::size_t>(t[b])],
+              weight * e.volume * e.gradient.row(a).dot(e.gradient.row(b)) + (a == b ? mass_shift * e.volume / 4 : 0.0));
       }
     }
+  };
+  // Upper triangle only (CHOLMOD reads a symmetric matrix from one half);
+  // the entries between unknowns and held nodes kept aside.
+  auto& k = sparse_->matrix;
+  if (same_structure) {
+    std::fill(k.valuePtr(), k.valuePtr() + k.nonZeros(), 0.0);
+    std::size_t coupling = 0;
+    for_each_entry([&](std::size_t index, int a, int b, int row, int column, double value) {
+      if (column < 0) {
+        held_coupling_value_[coupling++] = value;
+        return;
+      }
+      if (column >= row) k.valuePtr()[slots_[16 * index + static_cast<std::size_t>(4 * a + b)]] += value;
+    });
+  } else {
+    std::vector<Eigen::Triplet<double>> entries;
+    entries.reserve(tetrahedra.size() * 10);
+    held_coupling_row_.clear();
+    held_coupling_node_.clear();
+    held_coupling_value_.clear();
+    for_each_entry([&](std::size_t index, int, int b, int row, int column, double value) {
+      if (column < 0) {
+        held_coupling_row_.push_back(row);
+        held_coupling_node_.push_back(tetrahedra[index][static_cast<std::size_t>(b)]);
+        held_coupling_value_.push_back(value);
+        return;
+      }
+      if (column >= row) entries.emplace_back(row, column, value);
+    });
+    k.resize(n, n);
+    k.setFromTriplets(entries.begin(), entries.end());
+    k.makeCompressed();
+    // Where each (tetrahedron, a, b) entry of the upper triangle lives: in
+    // column `column`, at the position of `row` among its sorted rows.
+    slots_.assign(16 * tetrahedra.size(), -1);
+    for_each_entry([&](std::size_t index, int a, int b, int row, int column, double) {
+      if (column < row) return;
+      const int* first = k.innerIndexPtr() + k.outerIndexPtr()[column];
+      const int* last = k.innerIndexPtr() + k.outerIndexPtr()[column + 1];
+      slots_[16 * index + static_cast<std::size_t>(4 * a + b)] = static_cast<int>(std::lower_bound(first, last, row) - k.innerIndexPtr());
+    });
   }
-  Eigen::SparseMatrix<double, Eigen::ColMajor, int> k(n, n);
-  k.setFromTriplets(entries.begin(), entries.end());
-  k.makeCompressed();
   timings_.assemble_s = seconds_since(start);
+  auto remember = [&] {
+    factorised_nodes_ = nodes;
+    factorised_tetrahedra_ = tetrahedra;
+    factorised_held_ = held;
+    factorised_weights_ = weights;
+    factorised_shift_ = mass_shift;
+    ready_ = true;
+  };
+
+  if (solver_ == LinearSolver::conjugate_gradients) {
+    start = std::chrono::steady_clock::now();
+    sparse_->cg.compute(k);  // the Jacobi preconditioner
+    timings_.factorise_s = seconds_since(start);
+    remember();
+    return;
+  }
 
   cholmod_sparse a{};
   a.nrow = a.ncol = static_cast<std::size_t>(n);
@@ -147,10 +207,10 @@ void LaplaceSystem::assemble(const std::vector<Eigen::Vector3d>& nodes, const st
   cholmod_common& c = cholmod_->common;
   start = std::chrono::steady_clock::now();
   // Compared in place; copied only when it changed (a remesh).
-  const bool same_pattern = cholmod_->factor && pattern_outer_.size() == static_cast<std::size_t>(n) + 1 &&
+  const bool same_pattern = cholmod_->factor && (same_structure || (pattern_outer_.size() == static_cast<std::size_t>(n) + 1 &&
                             pattern_inner_.size() == static_cast<std::size_t>(k.nonZeros()) &&
                             std::equal(pattern_outer_.begin(), pattern_outer_.end(), k.outerIndexPtr()) &&
-                            std::equal(pattern_inner_.begin(), pattern_inner_.end(), k.innerIndexPtr());
+                            std::equal(pattern_inner_.begin(), pattern_inner_.end(), k.innerIndexPtr())));
   if (!same_pattern) {
     if (cholmod_->factor) cholmod_free_factor(&cholmod_->factor, &c);
     cholmod_->factor = cholmod_analyze(&a, &c);
@@ -168,15 +228,14 @@ void LaplaceSystem::assemble(const std::vector<Eigen::Vector3d>& nodes, const st
     throw std::runtime_error("LaplaceSystem: the Laplacian is not positive definite at column " + std::to_string(cholmod_->factor->minor) +
                              " (degenerate tetrahedra?)");
   if (c.status < CHOLMOD_OK) throw std::runtime_error("LaplaceSystem: CHOLMOD factorisation failed (status " + std::to_string(c.status) + ")");
-  factorised_nodes_ = nodes;
-  factorised_tetrahedra_ = tetrahedra;
-  factorised_held_ = held;
-  factorised_weights_ = weights;
-  factorised_shift_ = mass_shift;
+  remember();
 }
 
-std::vector<double> LaplaceSystem::solve(const std::vector<double>& rhs, const std::vector<double>& held_values) const
+std::vector<double> LaplaceSystem::solve(const std::vector<double>& rhs, const std::vector<double>& held_values,
+                                         const std::vector<double>& guess) const
 {
+  if (!guess.empty() && guess.size() != rhs.size())
+    throw std::invalid_argument("LaplaceSystem::solve: " + std::to_string(guess.size()) + " guesses for " + std::to_string(rhs.size()) + " nodes");
   if (!held_values.empty() && held_values.size() != rhs.size())
     throw std::invalid_argument("LaplaceSystem::solve: " + std::to_string(held_values.size()) + " held values for " +
                                 std::to_string(rhs.size()) + " nodes");
@@ -195,6 +254,20 @@ std::vector<double> LaplaceSystem::solve(const std::vector<double>& rhs, const s
   if (!held_values.empty())
     for (std::size_t q = 0; q < held_coupling_row_.size(); ++q)
       b[static_cast<std::size_t>(held_coupling_row_[q])] -= held_coupling_value_[q] * held_values[static_cast<std::size_t>(held_coupling_node_[q])];
+  if (solver_ == LinearSolver::conjugate_gradients) {
+    Eigen::VectorXd start_at = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(b.size()));
+    if (!guess.empty())
+      for (std::size_t u = 0; u < b.size(); ++u) start_at[static_cast<Eigen::Index>(u)] = guess[static_cast<std::size_t>(unknown_node_[u])];
+    const Eigen::VectorXd solution =
+        sparse_->cg.solveWithGuess(Eigen::Map<const Eigen::VectorXd>(b.data(), static_cast<Eigen::Index>(b.size())), start_at);
+    timings_.iterations += sparse_->cg.iterations();
+    if (sparse_->cg.info() != Eigen::Success)
+      throw std::runtime_error("LaplaceSystem: conjugate gradients did not converge (relative residual " + std::to_string(sparse_->cg.error()) +
+                               " after " + std::to_string(sparse_->cg.iterations()) + " iterations)");
+    for (std::size_t u = 0; u < b.size(); ++u) x[static_cast<std::size_t>(unknown_node_[u])] = solution[static_cast<Eigen::Index>(u)];
+    timings_.solve_s += seconds_since(start);
+    return x;
+  }
   cholmod_dense bd{};
   bd.nrow = b.size();
   bd.ncol = 1;

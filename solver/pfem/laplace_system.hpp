@@ -1,6 +1,6 @@
 #pragma once
 // The symmetric positive definite P1 systems of the fractional step, on the
-// fluid tetrahedra, factorised by CHOLMOD:
+// fluid tetrahedra, solved by CHOLMOD or by conjugate gradients:
 //
 //   A_ab = Σ_e w_e·V_e·∇N_a·∇N_b + s·m_a·δ_ab,   m_a = Σ_e V_e/4 (lumped)
 //
@@ -9,7 +9,9 @@
 // viscous predictor (w_e = μ_e, s = ρ/Δt, the wall nodes held at the wall's
 // velocity, one component at a time).
 //
-// The symbolic analysis (fill-reducing ordering, elimination tree) depends
+// The matrix is summed into the pattern of the last assembly while the
+// tetrahedra and held nodes are unchanged (between remeshes). CHOLMOD's
+// symbolic analysis (fill-reducing ordering, elimination tree) depends
 // only on the matrix pattern, so it is kept while the mesh connectivity and
 // the held nodes stay the same (between remeshes) and redone after a change;
 // each assembly refactorises numerically (the node positions move), unless
@@ -31,9 +33,15 @@ namespace millsim::pfem {
 // round-off can leave just positive.
 std::vector<int> pieces_without_held_node(std::size_t node_count, const std::vector<std::array<int, 4>>& tetrahedra, const std::vector<char>& held);
 
+// How the system is solved: a sparse Cholesky factorisation (CHOLMOD), or
+// conjugate gradients with a diagonal (Jacobi) preconditioner (Eigen) to a
+// relative residual of 1e-10, which is far faster where the system is
+// dominated by its diagonal, as the viscous predictor's ρ·M_L/Δt is.
+enum class LinearSolver { cholesky, conjugate_gradients };
+
 class LaplaceSystem {
 public:
-  LaplaceSystem();
+  explicit LaplaceSystem(LinearSolver solver = LinearSolver::cholesky);
   ~LaplaceSystem();
   LaplaceSystem(const LaplaceSystem&) = delete;
   LaplaceSystem& operator=(const LaplaceSystem&) = delete;
@@ -50,7 +58,11 @@ public:
   // x with A·x = rhs at the unknown nodes (rhs per node, in the units of
   // A·x; entries of held and mesh-free nodes are ignored) and x =
   // held_values at the held nodes (per node; empty: 0), 0 at mesh-free ones.
-  std::vector<double> solve(const std::vector<double>& rhs, const std::vector<double>& held_values = {}) const;
+  // guess: per node, where conjugate gradients start (empty: 0; the
+  // Cholesky solve ignores it). Throws std::runtime_error when conjugate
+  // gradients do not converge.
+  std::vector<double> solve(const std::vector<double>& rhs, const std::vector<double>& held_values = {},
+                            const std::vector<double>& guess = {}) const;
 
   int unknowns() const { return static_cast<int>(unknown_node_.size()); }
   int analyses() const { return analyses_; }            // symbolic analyses so far
@@ -58,19 +70,25 @@ public:
 
   struct Timings {
     double assemble_s = 0, analyse_s = 0, factorise_s = 0;
-    mutable double solve_s = 0;  // of the solves since the assembly
+    mutable double solve_s = 0;        // of the solves since the assembly
+    mutable long long iterations = 0;  // conjugate-gradient iterations of those solves
   };
   const Timings& last_timings() const { return timings_; }
 
 private:
   struct Cholmod;
+  struct Sparse;
+  LinearSolver solver_;
   std::unique_ptr<Cholmod> cholmod_;
+  std::unique_ptr<Sparse> sparse_;  // the assembled matrix, and the conjugate-gradient solver
+  bool ready_ = false;  // a factor (or the iterative solver's matrix) stands
   std::vector<int> unknown_of_node_;  // −1: held or mesh-free
   // A's entries between an unknown (row) and a held node (its node index),
   // which move to the right-hand side with the held value.
   std::vector<int> held_coupling_row_, held_coupling_node_;
   std::vector<double> held_coupling_value_;
   std::vector<int> unknown_node_;     // node of each unknown
+  std::vector<int> slots_;            // per tetrahedron, 16: where its (a, b) entry sits in the matrix (−1: none)
   std::vector<int> pattern_outer_, pattern_inner_;  // of the factorised matrix
   // What the current factor was computed from.
   std::vector<Eigen::Vector3d> factorised_nodes_;

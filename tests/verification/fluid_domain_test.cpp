@@ -29,9 +29,12 @@ TEST(FluidDomain, WaterAtRestIsMeshedOnceAndStaysHydrostatic)
   FluidDomain water(std::move(nodes), std::vector<double>(count, 0.02), Fluid::newtonian(1000.0, 1.052e-3));
   const double volume = water.volume();
   for (int s = 0; s < 50; ++s) water.advance(1e-3, Eigen::Vector3d(0, 0, -9.81));
-  // Nothing moves, so the mesh built at the start is never stale.
+  // Nothing moves (beyond round-off), so the mesh built at the start is
+  // never stale.
   EXPECT_EQ(water.remeshes(), 1);
-  EXPECT_EQ(water.volume(), volume);
+  // The iterative solves leave velocities of round-off (1e-14 m/s): the
+  // nodes move by 1e-15 m over the run, the volume by far less than 1e-12.
+  EXPECT_NEAR(water.volume(), volume, 1e-12 * volume);
   for (std::size_t a = 0; a < water.nodes().size(); ++a)
     // P1 holds the linear hydrostatic field: round-off only (1e-9 Pa of
     // 981). The wall nodes along the box's bottom edges are in no

@@ -1,0 +1,69 @@
+// One PFEM fluid step (solver/pfem/fractional_step: implicit viscous
+// predictor, stabilised pressure Poisson, correction, motion) of N = 1e4
+// and 1e5 water nodes on a fixed mesh: a cubic lattice of spacing h
+// jittered by ±0.2·h, α = 1.3, no-slip walls on the sides and the floor,
+// open at the top; the nodes move, so both systems are refactorised every
+// step (the symbolic analysis is kept). The pressure Poisson equation by
+// CHOLMOD or by Jacobi-preconditioned conjugate gradients; the viscous
+// predictor always by conjugate gradients. Counters: the pressure system's
+// assembly, factorisation (CG: the preconditioner) and solve within the step. Issue target on 2
+// cores: one full step of 1e5 nodes under 1 s. (1e6 nodes are not run: the
+// two Cholesky factors of a 3D mesh that size would take tens of GB.)
+
+#include "geometry/alpha_mesh.hpp"
+#include "solver/pfem/fractional_step.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <random>
+
+namespace {
+
+using namespace millsim;
+
+void FluidStep(benchmark::State& state, pfem::LinearSolver pressure_solver)
+{
+  const double h = 1e-3;
+  const int n = static_cast<int>(std::lround(std::cbrt(static_cast<double>(state.range(0)))));
+  std::mt19937_64 random(1);
+  std::uniform_real_distribution<double> jitter(-0.2 * h, 0.2 * h);
+  pfem::FluidNodes nodes;
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const bool wall = i == 0 || j == 0 || k == 0 || i == n - 1 || j == n - 1;
+        // Walls stay on their planes; the others are jittered.
+        nodes.position.push_back(h * Eigen::Vector3d(i, j, k) +
+                                 (wall ? Eigen::Vector3d::Zero() : Eigen::Vector3d(jitter(random), jitter(random), jitter(random))));
+        nodes.velocity.push_back(Eigen::Vector3d::Zero());
+        nodes.wall.push_back(wall);
+      }
+  const geometry::AlphaMesh mesh = geometry::alpha_mesh(nodes.position, std::vector<double>(nodes.size(), h), 1.3);
+  const pfem::Fluid water = pfem::Fluid::newtonian(1000.0, 1.052e-3);
+  pfem::FractionalStep step(pressure_solver);
+  step.advance(nodes, mesh, water, Eigen::Vector3d(0, 0, -9.81), 1e-4);  // the first pressure and the analyses
+  double assemble = 0, factorise = 0, solve = 0;
+  for (auto _ : state) {
+    const pfem::FluidStepReport report = step.advance(nodes, mesh, water, Eigen::Vector3d(0, 0, -9.81), 1e-4);
+    assemble += report.assemble_s;
+    factorise += report.factorise_s;
+    solve += report.solve_s;
+  }
+  const double steps = static_cast<double>(state.iterations());
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(nodes.size()));
+  state.counters["nodes"] = static_cast<double>(nodes.size());
+  state.counters["tetrahedra"] = static_cast<double>(mesh.tetrahedra.size());
+  state.counters["pressure_assemble_s"] = assemble / steps;
+  state.counters["pressure_factorise_s"] = factorise / steps;
+  state.counters["pressure_solve_s"] = solve / steps;
+}
+
+BENCHMARK_CAPTURE(FluidStep, pressure_cholesky, pfem::LinearSolver::cholesky)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(FluidStep, pressure_conjugate_gradients, pfem::LinearSolver::conjugate_gradients)
+    ->Arg(10000)
+    ->Arg(100000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+}  // namespace
