@@ -26,3 +26,7 @@ target_include_directories(oblique_impact_study PRIVATE ${PROJECT_SOURCE_DIR})
 add_executable(dam_break_study accuracy/dam_break_study.cpp)
 target_link_libraries(dam_break_study PRIVATE millsim_solver millsim_warnings)
 target_include_directories(dam_break_study PRIVATE ${PROJECT_SOURCE_DIR})
+
+add_executable(channel_startup_study accuracy/channel_startup_study.cpp)
+target_link_libraries(channel_startup_study PRIVATE millsim_solver millsim_warnings)
+target_include_directories(channel_startup_study PRIVATE ${PROJECT_SOURCE_DIR})

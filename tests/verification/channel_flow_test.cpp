@@ -16,36 +16,9 @@
 namespace millsim::pfem {
 namespace {
 
+using testing::driven_channel;
 using testing::FluidLattice;
-
-// The lattice with its plates (no slip) and free-slip side planes marked.
-FluidLattice plane_channel(int cells_along, int cells_across, double spacing)
-{
-  FluidLattice lattice({cells_along + 1, cells_across + 1, 3}, spacing);
-  FluidNodes& nodes = lattice.nodes;
-  nodes.fixed.assign(nodes.size(), 1);
-  nodes.slip_normal.assign(nodes.size(), Eigen::Vector3d::Zero());
-  nodes.outflow.assign(nodes.size(), 0);
-  nodes.wall_velocity.assign(nodes.size(), Eigen::Vector3d::Zero());
-  for (std::size_t a = 0; a < nodes.size(); ++a) {
-    const auto at = lattice.at(a);
-    nodes.wall[a] = at.j == 0 || at.j == cells_across;
-    if (at.k == 0 || at.k == lattice.counts()[2] - 1) nodes.slip_normal[a] = Eigen::Vector3d::UnitZ();
-  }
-  return lattice;
-}
-
-// The channel 2 cells long with both ends open (p = 0, do-nothing), driven
-// by a volume force along x: the developed flow is the steady state
-// everywhere, so no entrance length is needed.
-FluidLattice driven_channel(int cells_across, double spacing, double force)
-{
-  FluidLattice lattice = plane_channel(2, cells_across, spacing);
-  FluidNodes& nodes = lattice.nodes;
-  nodes.volume_force.assign(nodes.size(), Eigen::Vector3d(force, 0, 0));
-  for (std::size_t a = 0; a < nodes.size(); ++a) nodes.outflow[a] = lattice.at(a).i == 0 || lattice.at(a).i == 2;
-  return lattice;
-}
+using testing::plane_channel;
 
 std::vector<char> section(const FluidLattice& lattice, int i)
 {

@@ -1,5 +1,6 @@
 #pragma once
-// Fluid nodes on a cubic lattice for the PFEM verification tests: node
+// Fluid nodes on a cubic lattice for the PFEM verification tests and
+// accuracy studies: node
 // (i, j, k) at h·(i, j, k), at rest, no boundary flags; the tests mark walls,
 // slip planes and outflow sections by position.
 
@@ -43,5 +44,37 @@ private:
   std::array<int, 3> counts_;
   double spacing_;
 };
+
+// Channels between plates y = 0 and y = cells_across·h (no slip) with
+// free-slip planes z = 0 and z = 2h (three layers), so the flow is plane;
+// every node fixed (Eulerian).
+// The lattice with its plates (no slip) and free-slip side planes marked.
+inline FluidLattice plane_channel(int cells_along, int cells_across, double spacing)
+{
+  FluidLattice lattice({cells_along + 1, cells_across + 1, 3}, spacing);
+  FluidNodes& nodes = lattice.nodes;
+  nodes.fixed.assign(nodes.size(), 1);
+  nodes.slip_normal.assign(nodes.size(), Eigen::Vector3d::Zero());
+  nodes.outflow.assign(nodes.size(), 0);
+  nodes.wall_velocity.assign(nodes.size(), Eigen::Vector3d::Zero());
+  for (std::size_t a = 0; a < nodes.size(); ++a) {
+    const auto at = lattice.at(a);
+    nodes.wall[a] = at.j == 0 || at.j == cells_across;
+    if (at.k == 0 || at.k == lattice.counts()[2] - 1) nodes.slip_normal[a] = Eigen::Vector3d::UnitZ();
+  }
+  return lattice;
+}
+
+// The channel 2 cells long with both ends open (p = 0, do-nothing), driven
+// by a volume force along x: the developed flow is the steady state
+// everywhere, so no entrance length is needed.
+inline FluidLattice driven_channel(int cells_across, double spacing, double force)
+{
+  FluidLattice lattice = plane_channel(2, cells_across, spacing);
+  FluidNodes& nodes = lattice.nodes;
+  nodes.volume_force.assign(nodes.size(), Eigen::Vector3d(force, 0, 0));
+  for (std::size_t a = 0; a < nodes.size(); ++a) nodes.outflow[a] = lattice.at(a).i == 0 || lattice.at(a).i == 2;
+  return lattice;
+}
 
 }  // namespace millsim::pfem::testing

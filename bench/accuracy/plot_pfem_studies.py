@@ -1,0 +1,44 @@
+"""Charts of the PFEM accuracy studies (bench/accuracy/run_pfem): the
+channel start-up error against wall time, and the dam-break surge front
+against Martin & Moyce (1952)."""
+import csv
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+out = Path(sys.argv[1])
+startup = list(csv.DictReader(open(out / "pfem-startup-study.csv")))
+fig, (ax1, ax2, ax3) = plt.subplots(1, 3, figsize=(15, 4.4))
+for cells in sorted({int(r["cells"]) for r in startup}):
+    rows = [r for r in startup if int(r["cells"]) == cells]
+    ax1.loglog([float(r["dt_s"]) for r in rows], [float(r["max_error_of_peak"]) for r in rows], "o-", label=f"{cells} cells across")
+    ax2.loglog([float(r["wall_s"]) for r in rows], [float(r["max_error_of_peak"]) for r in rows], "o-", label=f"{cells} cells across")
+for ax in (ax1, ax2):
+    ax.axhline(0.01, color="grey", ls=":", label="1%")
+    ax.set_ylabel("largest |u − u_series| / steady peak")
+    ax.legend(fontsize=7)
+ax1.set_xlabel("time step Δt [s]")
+ax1.set_title("Poiseuille start-up at t = 0.1·H²/ν: error against Δt")
+ax2.set_xlabel("wall time of the run [s] (2 cores; ms runs are noisy)")
+ax2.set_title("… and against cost")
+
+dams = sorted(out.glob("dam-break-study-*.csv"), key=lambda p: int(p.stem.split("-")[-1]))
+first = True
+for path in dams:
+    rows = [r for r in csv.reader(open(path)) if r and not r[0].startswith("#") and r[0] != "T"]
+    t = [float(r[0]) for r in rows]
+    if first:
+        ax3.plot(t, [float(r[2]) for r in rows], "ks", label="Martin & Moyce (1952)")
+        first = False
+    ax3.plot(t, [float(r[1]) for r in rows], "o-", label=f"a/{path.stem.split('-')[-1]}")
+ax3.set_xlabel("T = t·√(2g/a)")
+ax3.set_ylabel("surge front Z = x/a")
+ax3.set_title("Dam break (not met: see docs/pfem.md)")
+ax3.legend(fontsize=7)
+fig.tight_layout()
+fig.savefig(out / "pfem-accuracy.png", dpi=110)
+print(f"wrote {out / 'pfem-accuracy.png'}")
