@@ -72,6 +72,8 @@ LaplaceSystem::LaplaceSystem(LinearSolver solver)
 }
 LaplaceSystem::~LaplaceSystem() = default;
 
+void LaplaceSystem::set_iteration_limit(int iterations) { sparse_->cg.setMaxIterations(iterations); }
+
 void LaplaceSystem::assemble(const std::vector<Eigen::Vector3d>& nodes, const std::vector<std::array<int, 4>>& tetrahedra,
                              const std::vector<char>& held, const std::vector<double>& weights, double mass_shift)
 {
@@ -187,12 +189,19 @@ void LaplaceSystem::assemble(const std::vector<Eigen::Vector3d>& nodes, const st
     start = std::chrono::steady_clock::now();
     sparse_->cg.compute(k);  // the Jacobi preconditioner
     timings_.factorise_s = seconds_since(start);
-    remember();
-    return;
+    cholesky_current_ = false;
+  } else {
+    factorise_cholesky(same_structure);
   }
+  remember();
+}
 
+void LaplaceSystem::factorise_cholesky(bool same_structure)
+{
+  auto& k = sparse_->matrix;
+  const auto n = static_cast<std::size_t>(k.rows());
   cholmod_sparse a{};
-  a.nrow = a.ncol = static_cast<std::size_t>(n);
+  a.nrow = a.ncol = n;
   a.nzmax = static_cast<std::size_t>(k.nonZeros());
   a.p = k.outerIndexPtr();
   a.i = k.innerIndexPtr();
@@ -205,9 +214,9 @@ void LaplaceSystem::assemble(const std::vector<Eigen::Vector3d>& nodes, const st
   a.packed = 1;
 
   cholmod_common& c = cholmod_->common;
-  start = std::chrono::steady_clock::now();
+  auto start = std::chrono::steady_clock::now();
   // Compared in place; copied only when it changed (a remesh).
-  const bool same_pattern = cholmod_->factor && (same_structure || (pattern_outer_.size() == static_cast<std::size_t>(n) + 1 &&
+  const bool same_pattern = cholmod_->factor && (same_structure || (pattern_outer_.size() == n + 1 &&
                             pattern_inner_.size() == static_cast<std::size_t>(k.nonZeros()) &&
                             std::equal(pattern_outer_.begin(), pattern_outer_.end(), k.outerIndexPtr()) &&
                             std::equal(pattern_inner_.begin(), pattern_inner_.end(), k.innerIndexPtr())));
@@ -219,20 +228,20 @@ void LaplaceSystem::assemble(const std::vector<Eigen::Vector3d>& nodes, const st
     pattern_inner_.assign(k.innerIndexPtr(), k.innerIndexPtr() + k.nonZeros());
     ++analyses_;
   }
-  timings_.analyse_s = seconds_since(start);
+  timings_.analyse_s += seconds_since(start);
   start = std::chrono::steady_clock::now();
   cholmod_factorize(&a, cholmod_->factor, &c);
-  timings_.factorise_s = seconds_since(start);
+  timings_.factorise_s += seconds_since(start);
   ++factorisations_;
   if (c.status == CHOLMOD_NOT_POSDEF)
     throw std::runtime_error("LaplaceSystem: the Laplacian is not positive definite at column " + std::to_string(cholmod_->factor->minor) +
                              " (degenerate tetrahedra?)");
   if (c.status < CHOLMOD_OK) throw std::runtime_error("LaplaceSystem: CHOLMOD factorisation failed (status " + std::to_string(c.status) + ")");
-  remember();
+  cholesky_current_ = true;
 }
 
 std::vector<double> LaplaceSystem::solve(const std::vector<double>& rhs, const std::vector<double>& held_values,
-                                         const std::vector<double>& guess) const
+                                         const std::vector<double>& guess)
 {
   if (!guess.empty() && guess.size() != rhs.size())
     throw std::invalid_argument("LaplaceSystem::solve: " + std::to_string(guess.size()) + " guesses for " + std::to_string(rhs.size()) + " nodes");
@@ -254,19 +263,23 @@ std::vector<double> LaplaceSystem::solve(const std::vector<double>& rhs, const s
   if (!held_values.empty())
     for (std::size_t q = 0; q < held_coupling_row_.size(); ++q)
       b[static_cast<std::size_t>(held_coupling_row_[q])] -= held_coupling_value_[q] * held_values[static_cast<std::size_t>(held_coupling_node_[q])];
-  if (solver_ == LinearSolver::conjugate_gradients) {
+  if (solver_ == LinearSolver::conjugate_gradients && !cholesky_current_) {
     Eigen::VectorXd start_at = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(b.size()));
     if (!guess.empty())
       for (std::size_t u = 0; u < b.size(); ++u) start_at[static_cast<Eigen::Index>(u)] = guess[static_cast<std::size_t>(unknown_node_[u])];
     const Eigen::VectorXd solution =
         sparse_->cg.solveWithGuess(Eigen::Map<const Eigen::VectorXd>(b.data(), static_cast<Eigen::Index>(b.size())), start_at);
     timings_.iterations += sparse_->cg.iterations();
-    if (sparse_->cg.info() != Eigen::Success)
-      throw std::runtime_error("LaplaceSystem: conjugate gradients did not converge (relative residual " + std::to_string(sparse_->cg.error()) +
-                               " after " + std::to_string(sparse_->cg.iterations()) + " iterations)");
-    for (std::size_t u = 0; u < b.size(); ++u) x[static_cast<std::size_t>(unknown_node_[u])] = solution[static_cast<Eigen::Index>(u)];
-    timings_.solve_s += seconds_since(start);
-    return x;
+    if (sparse_->cg.info() == Eigen::Success) {
+      for (std::size_t u = 0; u < b.size(); ++u) x[static_cast<std::size_t>(unknown_node_[u])] = solution[static_cast<Eigen::Index>(u)];
+      timings_.solve_s += seconds_since(start);
+      return x;
+    }
+    // Not converged within the iteration limit (an ill-conditioned mesh:
+    // slivers): factorise this matrix and solve directly, now and for the
+    // other solves until the next assembly.
+    factorise_cholesky(false);
+    ++timings_.fallbacks;
   }
   cholmod_dense bd{};
   bd.nrow = b.size();

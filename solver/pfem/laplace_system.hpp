@@ -36,7 +36,8 @@ std::vector<int> pieces_without_held_node(std::size_t node_count, const std::vec
 // How the system is solved: a sparse Cholesky factorisation (CHOLMOD), or
 // conjugate gradients with a diagonal (Jacobi) preconditioner (Eigen) to a
 // relative residual of 1e-10, which is far faster where the system is
-// dominated by its diagonal, as the viscous predictor's ρ·M_L/Δt is.
+// dominated by its diagonal, as the viscous predictor's ρ·M_L/Δt is, and
+// falls back to CHOLMOD when it does not converge.
 enum class LinearSolver { cholesky, conjugate_gradients };
 
 class LaplaceSystem {
@@ -59,10 +60,14 @@ public:
   // A·x; entries of held and mesh-free nodes are ignored) and x =
   // held_values at the held nodes (per node; empty: 0), 0 at mesh-free ones.
   // guess: per node, where conjugate gradients start (empty: 0; the
-  // Cholesky solve ignores it). Throws std::runtime_error when conjugate
-  // gradients do not converge.
+  // Cholesky solve ignores it). Conjugate gradients that do not converge
+  // within Eigen's limit (twice the unknowns) fall back to CHOLMOD for this
+  // matrix (counted in last_timings().fallbacks).
   std::vector<double> solve(const std::vector<double>& rhs, const std::vector<double>& held_values = {},
-                            const std::vector<double>& guess = {}) const;
+                            const std::vector<double>& guess = {});
+
+  // Conjugate gradients' iteration limit (default: Eigen's, twice the unknowns).
+  void set_iteration_limit(int iterations);
 
   int unknowns() const { return static_cast<int>(unknown_node_.size()); }
   int analyses() const { return analyses_; }            // symbolic analyses so far
@@ -72,16 +77,20 @@ public:
     double assemble_s = 0, analyse_s = 0, factorise_s = 0;
     mutable double solve_s = 0;        // of the solves since the assembly
     mutable long long iterations = 0;  // conjugate-gradient iterations of those solves
+    int fallbacks = 0;                 // solves that fell back to CHOLMOD
   };
   const Timings& last_timings() const { return timings_; }
 
 private:
+  void factorise_cholesky(bool same_structure);
+
   struct Cholmod;
   struct Sparse;
   LinearSolver solver_;
   std::unique_ptr<Cholmod> cholmod_;
   std::unique_ptr<Sparse> sparse_;  // the assembled matrix, and the conjugate-gradient solver
-  bool ready_ = false;  // a factor (or the iterative solver's matrix) stands
+  bool ready_ = false;             // a factor (or the iterative solver's matrix) stands
+  bool cholesky_current_ = false;  // CHOLMOD's factor is of the present matrix
   std::vector<int> unknown_of_node_;  // −1: held or mesh-free
   // A's entries between an unknown (row) and a held node (its node index),
   // which move to the right-hand side with the held value.

@@ -140,6 +140,31 @@ TEST(LaplaceSystem, HeldValuesAndTheMassShiftGiveTheClosedForms)
   for (std::size_t i = 0; i < c.nodes.size(); ++i) EXPECT_NEAR(constant[i], value, 1e-12) << i;
 }
 
+TEST(LaplaceSystem, ConjugateGradientsMatchCholeskyAndFallBackWhenTheyStall)
+{
+  // The manufactured problem's system solved both ways: the same answer to
+  // the iteration's tolerance (relative residual 1e-10; 1e-9 of the O(1)
+  // solution allows for the condition number of a 9³ lattice Laplacian).
+  // With the iteration limit at 2, conjugate gradients stall, and the solve
+  // must fall back to CHOLMOD and give the direct answer.
+  const CubeMesh c = unit_cube(8);
+  std::vector<double> rhs(c.nodes.size());
+  for (std::size_t i = 0; i < rhs.size(); ++i) rhs[i] = 1 + c.nodes[i].x();
+  LaplaceSystem direct, iterative(LinearSolver::conjugate_gradients), stalled(LinearSolver::conjugate_gradients);
+  stalled.set_iteration_limit(2);
+  for (LaplaceSystem* system : {&direct, &iterative, &stalled}) system->assemble(c.nodes, c.mesh.tetrahedra, c.mesh.on_boundary);
+  const std::vector<double> expected = direct.solve(rhs), by_cg = iterative.solve(rhs), by_fallback = stalled.solve(rhs);
+  EXPECT_EQ(iterative.last_timings().fallbacks, 0);
+  EXPECT_GT(iterative.last_timings().iterations, 2);
+  EXPECT_EQ(stalled.last_timings().fallbacks, 1);
+  double scale = 0;
+  for (double v : expected) scale = std::max(scale, std::abs(v));
+  for (std::size_t i = 0; i < rhs.size(); ++i) {
+    EXPECT_NEAR(by_cg[i], expected[i], 1e-9 * scale) << i;
+    EXPECT_NEAR(by_fallback[i], expected[i], 1e-12 * scale) << i;
+  }
+}
+
 TEST(LaplaceSystem, FluidWithoutAHeldNodeIsRefusedAsSingular)
 {
   const CubeMesh c = unit_cube(4);
