@@ -26,7 +26,10 @@ struct LaplaceSystem::Cholmod {
 
 struct LaplaceSystem::Sparse {
   Eigen::SparseMatrix<double, Eigen::ColMajor, int> matrix;  // upper triangle
-  Eigen::ConjugateGradient<Eigen::SparseMatrix<double, Eigen::ColMajor, int>, Eigen::Upper> cg;
+  // Both halves, row by row: Eigen runs the product of a row-major matrix
+  // with a vector on every OpenMP thread (a one-triangle product on one).
+  Eigen::SparseMatrix<double, Eigen::RowMajor, int> symmetric;
+  Eigen::ConjugateGradient<Eigen::SparseMatrix<double, Eigen::RowMajor, int>, Eigen::Lower | Eigen::Upper> cg;
 };
 
 namespace {
@@ -187,7 +190,8 @@ void LaplaceSystem::assemble(const std::vector<Eigen::Vector3d>& nodes, const st
 
   if (solver_ == LinearSolver::conjugate_gradients) {
     start = std::chrono::steady_clock::now();
-    sparse_->cg.compute(k);  // the Jacobi preconditioner
+    sparse_->symmetric = k.selfadjointView<Eigen::Upper>();
+    sparse_->cg.compute(sparse_->symmetric);  // the Jacobi preconditioner
     timings_.factorise_s = seconds_since(start);
     cholesky_current_ = false;
   } else {
