@@ -6,7 +6,9 @@
 // step (the symbolic analysis is kept). The pressure Poisson equation by
 // CHOLMOD or by Jacobi-preconditioned conjugate gradients; the viscous
 // predictor always by conjugate gradients. Counters: the pressure system's
-// assembly, factorisation (CG: the preconditioner) and solve within the step. Issue target on 2
+// assembly, factorisation (CG: the preconditioner) and solve within the step.
+// PressureSystem: the pressure assembly and solve alone, to 1e6 nodes with
+// conjugate gradients (CHOLMOD's factor of 1e6 nodes would not fit). Issue target on 2
 // cores: one full step of 1e5 nodes under 1 s. (1e6 nodes are not run: the
 // two Cholesky factors of a 3D mesh that size would take tens of GB.)
 
@@ -22,10 +24,11 @@ namespace {
 
 using namespace millsim;
 
-void FluidStep(benchmark::State& state, pfem::LinearSolver pressure_solver)
+// About `count` water nodes: a cube of jittered lattice nodes, walls on the
+// sides and the floor (left on their planes), open at the top.
+pfem::FluidNodes water_box(std::int64_t count, double h)
 {
-  const double h = 1e-3;
-  const int n = static_cast<int>(std::lround(std::cbrt(static_cast<double>(state.range(0)))));
+  const int n = static_cast<int>(std::lround(std::cbrt(static_cast<double>(count))));
   std::mt19937_64 random(1);
   std::uniform_real_distribution<double> jitter(-0.2 * h, 0.2 * h);
   pfem::FluidNodes nodes;
@@ -33,12 +36,18 @@ void FluidStep(benchmark::State& state, pfem::LinearSolver pressure_solver)
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
         const bool wall = i == 0 || j == 0 || k == 0 || i == n - 1 || j == n - 1;
-        // Walls stay on their planes; the others are jittered.
         nodes.position.push_back(h * Eigen::Vector3d(i, j, k) +
                                  (wall ? Eigen::Vector3d::Zero() : Eigen::Vector3d(jitter(random), jitter(random), jitter(random))));
         nodes.velocity.push_back(Eigen::Vector3d::Zero());
         nodes.wall.push_back(wall);
       }
+  return nodes;
+}
+
+void FluidStep(benchmark::State& state, pfem::LinearSolver pressure_solver)
+{
+  const double h = 1e-3;
+  pfem::FluidNodes nodes = water_box(state.range(0), h);
   const geometry::AlphaMesh mesh = geometry::alpha_mesh(nodes.position, std::vector<double>(nodes.size(), h), 1.3);
   const pfem::Fluid water = pfem::Fluid::newtonian(1000.0, 1.052e-3);
   pfem::FractionalStep step(pressure_solver);
@@ -58,6 +67,44 @@ void FluidStep(benchmark::State& state, pfem::LinearSolver pressure_solver)
   state.counters["pressure_factorise_s"] = factorise / steps;
   state.counters["pressure_solve_s"] = solve / steps;
 }
+
+// The pressure system alone: assembly (into the stored pattern, the nodes
+// moved by 1e-9·h between calls so that nothing is reused but the pattern)
+// and one solve, p = 0 held on the open top, a right-hand side of ones.
+void PressureSystem(benchmark::State& state, pfem::LinearSolver solver)
+{
+  const double h = 1e-3;
+  pfem::FluidNodes nodes = water_box(state.range(0), h);
+  const geometry::AlphaMesh mesh = geometry::alpha_mesh(nodes.position, std::vector<double>(nodes.size(), h), 1.3);
+  std::vector<char> held(nodes.size(), 0);
+  for (std::size_t a = 0; a < nodes.size(); ++a) held[a] = mesh.on_boundary[a] && !nodes.wall[a];
+  const std::vector<double> rhs(nodes.size(), 1.0);
+  pfem::LaplaceSystem system(solver);
+  system.assemble(nodes.position, mesh.tetrahedra, held);  // the pattern (and CHOLMOD's analysis)
+  double assemble = 0, solve = 0;
+  long long iterations = 0;
+  for (auto _ : state) {
+    nodes.position[0].x() += 1e-9 * h;
+    system.assemble(nodes.position, mesh.tetrahedra, held);
+    benchmark::DoNotOptimize(system.solve(rhs).data());
+    assemble += system.last_timings().assemble_s + system.last_timings().factorise_s;
+    solve += system.last_timings().solve_s;
+    iterations += system.last_timings().iterations;
+  }
+  const double calls = static_cast<double>(state.iterations());
+  state.counters["nodes"] = static_cast<double>(nodes.size());
+  state.counters["assemble_and_factorise_s"] = assemble / calls;
+  state.counters["solve_s"] = solve / calls;
+  state.counters["cg_iterations"] = static_cast<double>(iterations) / calls;
+}
+
+BENCHMARK_CAPTURE(PressureSystem, cholesky, pfem::LinearSolver::cholesky)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(PressureSystem, conjugate_gradients, pfem::LinearSolver::conjugate_gradients)
+    ->Arg(10000)
+    ->Arg(100000)
+    ->Arg(1000000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 BENCHMARK_CAPTURE(FluidStep, pressure_cholesky, pfem::LinearSolver::cholesky)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(FluidStep, pressure_conjugate_gradients, pfem::LinearSolver::conjugate_gradients)
