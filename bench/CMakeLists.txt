@@ -15,18 +15,14 @@ millsim_benchmark(bench_mesh_contact mesh_contact_bench.cpp)
 millsim_benchmark(bench_alpha_mesh alpha_mesh_bench.cpp)
 millsim_benchmark(bench_fluid_step fluid_step_bench.cpp)
 
-add_executable(time_step_study accuracy/time_step_study.cpp)
-target_link_libraries(time_step_study PRIVATE millsim_solver millsim_warnings)
-target_include_directories(time_step_study PRIVATE ${PROJECT_SOURCE_DIR})
+# Accuracy studies: plain programs that print CSV (bench/accuracy/run*).
+function(millsim_study name source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE millsim_solver millsim_warnings)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+endfunction()
 
-add_executable(oblique_impact_study accuracy/oblique_impact_study.cpp)
-target_link_libraries(oblique_impact_study PRIVATE millsim_solver millsim_warnings)
-target_include_directories(oblique_impact_study PRIVATE ${PROJECT_SOURCE_DIR})
-
-add_executable(dam_break_study accuracy/dam_break_study.cpp)
-target_link_libraries(dam_break_study PRIVATE millsim_solver millsim_warnings)
-target_include_directories(dam_break_study PRIVATE ${PROJECT_SOURCE_DIR})
-
-add_executable(channel_startup_study accuracy/channel_startup_study.cpp)
-target_link_libraries(channel_startup_study PRIVATE millsim_solver millsim_warnings)
-target_include_directories(channel_startup_study PRIVATE ${PROJECT_SOURCE_DIR})
+millsim_study(time_step_study accuracy/time_step_study.cpp)
+millsim_study(oblique_impact_study accuracy/oblique_impact_study.cpp)
+millsim_study(dam_break_study accuracy/dam_break_study.cpp)
+millsim_study(channel_startup_study accuracy/channel_startup_study.cpp)

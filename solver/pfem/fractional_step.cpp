@@ -96,11 +96,12 @@ void FractionalStep::explicit_terms(const FluidNodes& nodes, const geometry::Alp
     // Convective velocity c = u − u_mesh: u at fixed nodes, 0 at moving ones.
     Eigen::Vector3d convective_sum = zero;
     std::array<Eigen::Vector3d, 4> convective;
+    bool convects = false;
     for (int b = 0; b < 4; ++b) {
       convective[b] = at_or(nodes.fixed, node(t[b]), no) ? nodes.velocity[node(t[b])] : zero;
       convective_sum += convective[b];
+      convects = convects || convective[b].squaredNorm() > 0;
     }
-    const bool convects = convective_sum.squaredNorm() > 0 || convective[0].squaredNorm() > 0;
     viscosity_[e] = mu;
     convective_speed_[e] = convective_sum.norm() / 4;
 
