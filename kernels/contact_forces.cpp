@@ -100,7 +100,7 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
                 }
               }
               slot.set_touching(true);
-              acc.record(overlap / (r_i < r_j ? r_i : r_j), i, r.absorbed_power * dt);
+              acc.record_overlap(overlap, r_i < r_j ? r_i : r_j, i, r.absorbed_power * dt);
             }
             add_to_row(force, i, f);
             add_to_row(torque, i, t);
@@ -220,7 +220,7 @@ ContactSummary wall_contact_forces(const ParticleState& state, WallContacts& con
           h = WallContact{{static_cast<float>(xi.x), static_cast<float>(xi.y), static_cast<float>(xi.z)}, 1};
           f = f + r.force;
           t = t + r.torque_i;
-          acc.record(overlap / r_i, i, r.absorbed_power * dt);
+          acc.record_overlap(overlap, r_i, i, r.absorbed_power * dt);
         }
         add_to_row(force, i, f);
         add_to_row(torque, i, t);

@@ -25,6 +25,17 @@ struct ContactSums {
       worst = particle;
     }
   }
+  // The same for overlap δ over the smaller radius r_min, dividing only for
+  // a new deepest contact (one division per contact saved).
+  KOKKOS_INLINE_FUNCTION void record_overlap(Real overlap, Real r_min, int particle, Real absorbed)
+  {
+    touching += 1;
+    work += absorbed;
+    if (overlap > max_ratio * r_min) {
+      max_ratio = overlap / r_min;
+      worst = particle;
+    }
+  }
   template <class Into, class From>
   KOKKOS_INLINE_FUNCTION static void accumulate(Into& into, const From& from)
   {

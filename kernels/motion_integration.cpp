@@ -4,23 +4,23 @@ namespace millsim {
 
 namespace {
 
-// v += ½Δt·(F/m + g), ω += ½Δt·T/I for one particle. Spheres: the inertia
-// tensor is isotropic, so Euler's equations reduce to dω/dt = T/I with no
-// gyroscopic term.
-struct HalfKick {
+// v += τ·(F/m + g), ω += τ·T/I for one particle (τ = ½Δt: a half kick).
+// Spheres: the inertia tensor is isotropic, so Euler's equations reduce to
+// dω/dt = T/I with no gyroscopic term.
+struct Kick {
   View<Real* [3]> velocity, angular_velocity, force, torque;
   View<Real*> mass, inertia;
-  Real half_dt;
+  Real tau;  // s
   Real g[3];
 
-  HalfKick(const ParticleState& state, const Vector3& gravity, Real time_step)
+  Kick(const ParticleState& state, const Vector3& gravity, Real duration)
       : velocity(state.velocity),
         angular_velocity(state.angular_velocity),
         force(state.force),
         torque(state.torque),
         mass(state.mass),
         inertia(state.inertia),
-        half_dt(Real(0.5) * time_step),
+        tau(duration),
         g{gravity[0], gravity[1], gravity[2]}
   {
   }
@@ -30,8 +30,8 @@ struct HalfKick {
     const Real inv_mass = Real(1) / mass(i);
     const Real inv_inertia = Real(1) / inertia(i);
     for (int d = 0; d < 3; ++d) {
-      velocity(i, d) += half_dt * (force(i, d) * inv_mass + g[d]);
-      angular_velocity(i, d) += half_dt * torque(i, d) * inv_inertia;
+      velocity(i, d) += tau * (force(i, d) * inv_mass + g[d]);
+      angular_velocity(i, d) += tau * torque(i, d) * inv_inertia;
     }
   }
 };
@@ -40,14 +40,14 @@ struct HalfKick {
 
 void half_kick(const ParticleState& state, const Vector3& gravity, Real time_step)
 {
-  Kokkos::parallel_for("millsim::half_kick", range(state.size()), HalfKick(state, gravity, time_step));
+  Kokkos::parallel_for("millsim::half_kick", range(state.size()), Kick(state, gravity, Real(0.5) * time_step));
 }
 
-void kick_and_drift(const ParticleState& state, const Vector3& gravity, Real time_step)
+void kick_and_drift(const ParticleState& state, const Vector3& gravity, Real time_step, bool with_deferred_half_kick)
 {
-  // The same operations as half_kick followed by drift, so the two paths give
-  // the same bits.
-  const HalfKick kick(state, gravity, time_step);
+  // Without the deferred kick, the same operations as half_kick followed by
+  // drift, so the two paths give the same bits.
+  const Kick kick(state, gravity, with_deferred_half_kick ? time_step : Real(0.5) * time_step);
   const auto position = state.position;
   const auto velocity = state.velocity;
   Kokkos::parallel_for(

@@ -16,8 +16,12 @@ using Vector3 = std::array<Real, 3>;
 
 void half_kick(const ParticleState& state, const Vector3& gravity, Real time_step);
 void drift(const ParticleState& state, Real time_step);
-// half_kick then drift in one pass over the particles (the first half of a step).
-void kick_and_drift(const ParticleState& state, const Vector3& gravity, Real time_step);
+// half_kick then drift in one pass over the particles (the first half of a
+// step). With `with_deferred_half_kick`, the closing half kick of the step
+// before (which the caller skipped: nothing needed the full-step velocities)
+// is applied in the same pass, v += Δt·(F/m + g) with the same forces: the
+// leapfrog form of the same scheme, one pass over the particles fewer.
+void kick_and_drift(const ParticleState& state, const Vector3& gravity, Real time_step, bool with_deferred_half_kick = false);
 void clear_forces(const ParticleState& state);
 
 }  // namespace millsim

@@ -101,13 +101,15 @@ KOKKOS_FORCEINLINE_FUNCTION ContactResult linear_contact(const ContactParameters
   // rolling rotation, limited so that one step cannot reverse it (otherwise the
   // torque flips sign every step around ω_rel = 0).
   const Vec3 w_rel = w_i - w_j;
-  const Vec3 w_roll = w_rel - dot(w_rel, n) * n;
-  const Real w_roll_size = norm(w_roll);
-  if (p.rolling_friction > 0 && w_roll_size > 0) {
-    Real m_r = p.rolling_friction * series(g.radius_i, g.radius_j) * (f_n > 0 ? f_n : Real(0));
-    const Real m_stop = series(g.inertia_i, g.inertia_j) * w_roll_size / dt;
-    if (m_r > m_stop) m_r = m_stop;
-    rolling = (-m_r / w_roll_size) * w_roll;
+  if (p.rolling_friction > 0) {  // the square root only where it is needed
+    const Vec3 w_roll = w_rel - dot(w_rel, n) * n;
+    const Real w_roll_size = norm(w_roll);
+    if (w_roll_size > 0) {
+      Real m_r = p.rolling_friction * series(g.radius_i, g.radius_j) * (f_n > 0 ? f_n : Real(0));
+      const Real m_stop = series(g.inertia_i, g.inertia_j) * w_roll_size / dt;
+      if (m_r > m_stop) m_r = m_stop;
+      rolling = (-m_r / w_roll_size) * w_roll;
+    }
   }
 
   ContactResult r;

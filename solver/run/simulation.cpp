@@ -131,9 +131,10 @@ public:
     try {
       write_output(0);
       for (long long step = 1; step <= total_steps_; ++step) {
-        advance(step);
         const bool output = step % steps_per_output_ == 0 || step == total_steps_;
-        if (output || step % scene_.check_interval == 0) check_state(step);
+        const bool check = output || step % scene_.check_interval == 0;
+        advance(step, check);
+        if (check) check_state(step);
         if (output) write_output(step);
         progress.update(step * dt_, step);
       }
@@ -185,11 +186,15 @@ private:
   // Velocity Verlet: kick, drift, forces at the new positions, kick. Gravity
   // is applied in the kicks; contact forces come from the DEM. The fluid
   // steps after the particles (a fluid-only run has no particle work).
-  void advance(long long step)
+  // The closing half kick is deferred into the next step's opening one
+  // (kick_and_drift) unless something reads the full-step velocities after
+  // this step: `synchronise` (output, checks) or the power window's start.
+  void advance(long long step, bool synchronise)
   {
     if (!fluid_only()) {
       auto timer = timers_.measure("integrate");
-      kick_and_drift(world_.particles, scene_.gravity, dt_);
+      kick_and_drift(world_.particles, scene_.gravity, dt_, half_kick_deferred_);
+      half_kick_deferred_ = false;
     }
     if (dem_) {
       const auto& block = *scene_.particles;
@@ -229,11 +234,16 @@ private:
       const Eigen::Vector3d g(scene_.gravity[0], scene_.gravity[1], scene_.gravity[2]);
       fluid_->advance(step, dt_, g);
     }
+    const bool window_opens = power_ && power_->window_open(step * dt_) && !power_->window_open((step - 1) * dt_);
     if (!fluid_only()) {
-      auto timer = timers_.measure("integrate");
-      half_kick(world_.particles, scene_.gravity, dt_);
+      if (synchronise || window_opens || fluid_) {
+        auto timer = timers_.measure("integrate");
+        half_kick(world_.particles, scene_.gravity, dt_);
+      } else {
+        half_kick_deferred_ = true;
+      }
     }
-    if (power_ && power_->window_open(step * dt_) && !power_->window_open((step - 1) * dt_)) {
+    if (window_opens) {
       auto timer = timers_.measure("diagnostics");
       power_->set_energy_at_start(media_energy());
     }
@@ -425,6 +435,7 @@ private:
   PhaseTimers timers_;
   std::optional<io::ResultsWriter> results_;
   std::optional<io::TimeseriesWriter> timeseries_;
+  bool half_kick_deferred_ = false;  // the particles' velocities are half a step behind (advance)
   long long last_output_step_ = 0;
 };
 
