@@ -6,8 +6,12 @@
 // limit). The time origin is the release (T = 0 when the column
 // starts from rest with its hydrostatic pressure); no shift is applied.
 //
-// Usage: dam_break_study [CELLS] [--volume-correction]   (nodes across the
-// column width, default 10; the flag holds the volume, FluidDomainSettings)
+// Usage: dam_break_study [CELLS] [--volume-correction] [--held-surface] [--layers N]
+// CELLS: nodes across the column width (default 10); --volume-correction
+// holds the volume (FluidDomainSettings); --held-surface holds p = 0 at the
+// free-surface nodes instead of the scene's weak condition
+// (fluid.free_surface_distance 0.5); --layers: node layers across the slab
+// (default 3).
 // Prints a CSV table: T, Z, Martin & Moyce's Z, relative error, and a
 // summary line with steps, meshes, merged nodes and the volume change.
 
@@ -25,10 +29,12 @@ struct DamBreak {
   double a;  // m, column width
   int cells;  // across the column width
   bool volume_correction;  // FluidDomainSettings::volume_correction
+  bool held_surface;       // FluidDomainSettings::free_surface_distance = 0
+  int layers;              // across the slab
 };
 
-// The column's nodes, spacing h = a/cells, three layers y = 0, h, 2h, in
-// the box [0, 5a] × [0, 2h] × [0, 3a] whose faces are free-slip walls, as
+// The column's nodes, spacing h = a/cells, three layers y = 0, h, 2h (or
+// `layers`), in the box [0, 5a] × [0, 2h] × [0, 3a] whose faces are free-slip walls, as
 // scenes/verify/dam_break.toml builds it: the floor and the back wall
 // (the experiment's boundary layers are far thinner than a cell; no slip
 // at this resolution would drag the whole one-cell-thick surge tongue)
@@ -37,13 +43,14 @@ struct DamBreak {
 // smoothed as the scene's are.
 FluidDomain dam_break_water(const DamBreak& setup)
 {
-  const double a = setup.a, h = a / setup.cells;
-  FluidNodes nodes = fluid_box_nodes(Eigen::Vector3d::Zero(), Eigen::Vector3d(a, 2 * h, 2 * a), h, Eigen::Vector3d::Zero());
+  const double a = setup.a, h = a / setup.cells, width = (setup.layers - 1) * h;
+  FluidNodes nodes = fluid_box_nodes(Eigen::Vector3d::Zero(), Eigen::Vector3d(a, width, 2 * a), h, Eigen::Vector3d::Zero());
   FluidDomainSettings settings;
   settings.drop_wall_tetrahedra = false;  // the walls are a box around the fluid
   settings.smoothing = 0.3;               // the scene's default (fluid.smoothing)
   settings.volume_correction = setup.volume_correction;
-  const Eigen::Vector3d upper(5 * a, 2 * h, 3 * a);
+  settings.free_surface_distance = setup.held_surface ? 0.0 : 0.5;  // the scene's default (fluid.free_surface_distance)
+  const Eigen::Vector3d upper(5 * a, width, 3 * a);
   settings.walls = box_walls(Eigen::Vector3d::Zero(), upper, true);
   const std::size_t count = nodes.size();
   return FluidDomain(std::move(nodes), std::vector<double>(count, h), Fluid::newtonian(1000.0, 1.052e-3), settings);
@@ -103,13 +110,28 @@ double front_at(const FrontHistory& history, double t)
 int main(int argc, char** argv)
 {
   using namespace millsim::pfem;
-  const int cells = argc > 1 ? std::atoi(argv[1]) : 10;
-  const bool corrected = argc > 2 && std::string(argv[2]) == "--volume-correction";
-  if (cells < 2 || (argc > 2 && !corrected) || argc > 3) {
-    std::fprintf(stderr, "usage: dam_break_study [CELLS] [--volume-correction]   (CELLS: an integer of at least 2, default 10)\n");
+  DamBreak setup{0.05715, 10, false, false, 3};
+  bool good = true;
+  for (int k = 1; k < argc && good; ++k) {
+    const std::string arg = argv[k];
+    if (arg == "--volume-correction")
+      setup.volume_correction = true;
+    else if (arg == "--held-surface")
+      setup.held_surface = true;
+    else if (arg == "--layers" && k + 1 < argc)
+      good = (setup.layers = std::atoi(argv[++k])) >= 2;
+    else if (k == 1)
+      good = (setup.cells = std::atoi(argv[k])) >= 2;
+    else
+      good = false;
+  }
+  if (!good) {
+    std::fprintf(stderr,
+                 "usage: dam_break_study [CELLS] [--volume-correction] [--held-surface] [--layers N]   (CELLS: an integer of at "
+                 "least 2, default 10; N: at least 2, default 3)\n");
     return 2;
   }
-  const DamBreak setup{0.05715, cells, corrected};
+  const int cells = setup.cells;
   const double scale = std::sqrt(2 * 9.81 / setup.a);  // T = t·scale
   const std::vector<double> T{0.41, 0.84, 1.19, 1.43, 1.63, 1.82, 1.97, 2.20, 2.32, 2.50, 2.64, 2.82, 2.96};
   const std::vector<double> Z{1.11, 1.22, 1.44, 1.67, 1.89, 2.11, 2.33, 2.56, 2.78, 3.00, 3.22, 3.44, 3.67};

@@ -28,16 +28,17 @@ ax2.set_xlabel("wall time of the run [s] (2 cores; ms runs are noisy)")
 ax2.set_title("… and against cost")
 
 first = True
+variants = {"": ("o-", ""), "corrected-": ("s--", ", volume held"), "held-": ("x:", ", p held on the surface")}
 for k, cells in enumerate((10, 20, 30)):
-    for corrected in (False, True):
-        path = out / f"dam-break-study-{'corrected-' if corrected else ''}{cells}.csv"
+    for prefix, (style, note) in variants.items():
+        path = out / f"dam-break-study-{prefix}{cells}.csv"
         rows = [r for r in csv.reader(open(path)) if r and not r[0].startswith("#") and r[0] != "T"]
         t = [float(r[0]) for r in rows]
         if first:
             ax3.plot(t, [float(r[2]) for r in rows], "ks", label="Martin & Moyce (1952)")
             first = False
-        ax3.plot(t, [float(r[1]) for r in rows], "s--" if corrected else "o-", color=f"C{k}", ms=4,
-                 label=f"a/{cells}" + (", volume held" if corrected else ""))
+        ax3.plot(t, [float(r[1]) for r in rows], style, color=f"C{k}", ms=4, lw=0.8 if prefix == "held-" else 1.5,
+                 label=f"a/{cells}{note}")
 ax3.set_xlabel("T = t·√(2g/a)")
 ax3.set_ylabel("surge front Z = x/a")
 ax3.set_title("Dam break (not met: see docs/pfem.md)")

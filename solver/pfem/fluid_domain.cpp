@@ -57,6 +57,9 @@ FluidDomain::FluidDomain(FluidNodes nodes, std::vector<double> spacing, Fluid fl
 {
   if (spacing_.size() != nodes_.size())
     throw std::invalid_argument("FluidDomain: " + std::to_string(nodes_.size()) + " nodes but " + std::to_string(spacing_.size()) + " spacings");
+  if (!(settings_.free_surface_distance >= 0))
+    throw std::invalid_argument("FluidDomain: free_surface_distance must be at least 0, not " + std::to_string(settings_.free_surface_distance));
+  step_.set_free_surface_distance(settings_.free_surface_distance);
   flag_wall_nodes();
   flag_sections();
   remesh();

@@ -88,6 +88,11 @@ struct FluidDomainSettings {
   // over that many steps. Off: the volume drifts as the scheme lets it.
   bool volume_correction = false;
   double volume_relaxation = 10;
+  // The free surface's p = 0 held at its nodes (0), or weakly with the
+  // pressure increment reaching zero this many face sizes beyond them
+  // (FractionalStep::set_free_surface_distance; keeps the surface nodes'
+  // continuity equations and with them much of the volume).
+  double free_surface_distance = 0;
   std::optional<FluidSection> inflow, outflow;
   LinearSolver pressure_solver = LinearSolver::conjugate_gradients;
 };

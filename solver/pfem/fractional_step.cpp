@@ -287,24 +287,39 @@ FluidStepReport FractionalStep::advance(FluidNodes& nodes, const geometry::Alpha
   // nodes) and on no slip plane (three slip nodes, the face in their plane).
   // surface_weight_: per node, ∫N_a n dA over its free-surface faces (the
   // P1 flux of its velocity through them, A·n/3 per face).
+  const bool weak_surface = free_surface_distance_ > 0;
   held_.assign(n, 0);
+  surface_.assign(n, 0);
   surface_weight_.assign(n, zero);
+  surface_robin_.assign(n, 0.0);
   for (std::size_t a = 0; a < n; ++a) held_[a] = at_or(nodes.outflow, a, no);
   for (const auto& f : mesh.boundary_faces) {
     const std::size_t f0 = node(f[0]), f1 = node(f[1]), f2 = node(f[2]);
     if (nodes.wall[f0] && nodes.wall[f1] && nodes.wall[f2]) continue;
     const Eigen::Vector3d normal = (nodes.position[f1] - nodes.position[f0]).cross(nodes.position[f2] - nodes.position[f0]);
     if (in_slip_plane(f0, normal) && in_slip_plane(f1, normal) && in_slip_plane(f2, normal)) continue;
+    // The Robin term (A/3)/d per node of the face, d = free_surface_distance
+    // times the face's mean edge (weighted in step 2).
+    const double size = ((nodes.position[f1] - nodes.position[f0]).norm() + (nodes.position[f2] - nodes.position[f1]).norm() +
+                         (nodes.position[f0] - nodes.position[f2]).norm()) / 3;
     for (const std::size_t a : {f0, f1, f2})
       if (!nodes.wall[a]) {
-        held_[a] = 1;
+        surface_[a] = 1;
         surface_weight_[a] += normal / 6;
+        if (weak_surface)
+          surface_robin_[a] += normal.norm() / 6 / (free_surface_distance_ * size);
+        else
+          held_[a] = 1;
       }
   }
   // A piece of fluid with no free surface and no outflow (a full, closed
   // container; a sliver cut off in a corner) fixes p only up to a constant:
   // one of its nodes is held as the gauge.
-  for (const int a : pieces_without_held_node(n, tetrahedra, held_)) held_[node(a)] = 1;
+  {
+    std::vector<char> anchored = held_;
+    for (std::size_t a = 0; a < n; ++a) anchored[a] = anchored[a] || surface_[a];
+    for (const int a : pieces_without_held_node(n, tetrahedra, anchored)) held_[node(a)] = 1;
+  }
 
   if (nodes.pressure.size() == n) {
     // Where p is held, pⁿ is 0 too: a node the remesh has just put on the
@@ -312,7 +327,7 @@ FluidStepReport FractionalStep::advance(FluidNodes& nodes, const geometry::Alpha
     // ∇pⁿ while δp = 0 there, and the step would apply a pressure the
     // boundary condition denies.
     for (std::size_t a = 0; a < n; ++a)
-      if (held_[a]) nodes.pressure[a] = 0;
+      if (held_[a] || surface_[a]) nodes.pressure[a] = 0;
   } else {
     // No pressure yet: the one in balance with the body forces, from
     // ∫∇N_a·∇p dV = ∫∇N_a·(ρ·g + f) dV (the weak form of ∇p = ρ·g + f, whose
@@ -327,7 +342,9 @@ FluidStepReport FractionalStep::advance(FluidNodes& nodes, const geometry::Alpha
       for (int b = 0; b < 4; ++b) body += 0.25 * at_or(nodes.volume_force, node(t[b]), zero);
       for (int a = 0; a < 4; ++a) rhs_[node(t[a])] += elements_[e].volume * elements_[e].gradient.row(a).dot(body);
     }
-    poisson_.assemble(nodes.position, tetrahedra, held_);
+    std::vector<char> held_surface = held_;
+    for (std::size_t a = 0; a < n; ++a) held_surface[a] = held_surface[a] || surface_[a];
+    poisson_.assemble(nodes.position, tetrahedra, held_surface);
     nodes.pressure = poisson_.solve(rhs_);
   }
 
@@ -397,7 +414,21 @@ FluidStepReport FractionalStep::advance(FluidNodes& nodes, const geometry::Alpha
     for (int a = 0; a < 4; ++a)
       rhs_[node(t[a])] -= rho / dt * el.volume * (divergence / 4 + tau * el.gradient.row(a).dot(fluctuation));
   }
-  poisson_.assemble(nodes.position, tetrahedra, held_, weights_);
+  if (weak_surface) {
+    // The Robin term carries the weight 1 + ρτ/Δt of the Laplacian it
+    // closes: the mean of the node's tetrahedra.
+    std::vector<double> weight_sum(n, 0.0), count(n, 0.0);
+    for (std::size_t e = 0; e < elements_.size(); ++e)
+      for (int a : tetrahedra[e]) {
+        weight_sum[node(a)] += weights_[e];
+        count[node(a)] += 1;
+      }
+    for (std::size_t a = 0; a < n; ++a)
+      if (count[a] > 0) surface_robin_[a] *= weight_sum[a] / count[a];
+    poisson_.assemble(nodes.position, tetrahedra, held_, weights_, 0, surface_robin_);
+  } else {
+    poisson_.assemble(nodes.position, tetrahedra, held_, weights_);
+  }
   const std::vector<double> increment = poisson_.solve(rhs_);
   for (std::size_t a = 0; a < n; ++a) {
     nodes.pressure[a] = mesh.in_fluid[a] && !held_[a] ? nodes.pressure[a] + increment[a] : 0.0;
@@ -446,7 +477,7 @@ double FractionalStep::correct_volume_rate(FluidNodes& nodes, const geometry::Al
   std::vector<Eigen::Vector3d> direction(nodes.size(), Eigen::Vector3d::Zero());
   double response = 0;  // d(rate)/dλ
   for (std::size_t a = 0; a < nodes.size(); ++a) {
-    if (!held_[a] || at_or(nodes.outflow, a, no) || !mesh.in_fluid[a] || surface_weight_[a].squaredNorm() == 0) continue;
+    if (!surface_[a] || at_or(nodes.outflow, a, no) || !mesh.in_fluid[a] || surface_weight_[a].squaredNorm() == 0) continue;
     Eigen::Vector3d d = surface_weight_[a].normalized();
     if (!nodes.slip_normal.empty() && nodes.slip_normal[a].squaredNorm() > 0) {
       d -= d.dot(nodes.slip_normal[a]) * nodes.slip_normal[a];

@@ -35,8 +35,8 @@
 //            its faces (the boundary term ∫N_a μ·(∇u)ᵀ·n dA is added, so that
 //            a fully developed flow leaves unchanged).
 //   free surface: the nodes (not on walls) of the alpha shape's boundary
-//            faces that lie on no wall and no slip plane; p = 0 held,
-//            traction free.
+//            faces that lie on no wall and no slip plane; p = 0 held, or
+//            weakly (set_free_surface_distance), traction free.
 // A piece of fluid with no held node (a full, closed container) has one of
 // its nodes held at p = 0 as the gauge.
 // A wall node may carry a slip normal too, so that the faces of a slip
@@ -127,6 +127,17 @@ public:
   // docs/pfem.md).
   void set_volume_rate_target(std::optional<double> rate) { volume_rate_target_ = rate; }
 
+  // How the free surface's p = 0 enters the pressure step. 0 (the default):
+  // held at the free-surface nodes, whose continuity equations then drop
+  // out, and with them the surface layer's volume. d > 0 (weak): pⁿ = 0
+  // there in the predictor, but the increment δp is an unknown at every
+  // node, closed on the free surface by the Robin condition
+  // ∂δp/∂n = −δp/(d·h_f) (δp falls linearly to zero d·h_f beyond the
+  // surface nodes, h_f the face's mean edge), so that every node keeps its
+  // continuity equation. A fluid at rest stays exactly hydrostatic
+  // (δp = 0); the surface carries the one-step pressure δp = O(Δt).
+  void set_free_surface_distance(double d) { free_surface_distance_ = d; }
+
 private:
   void check_sizes(const FluidNodes& nodes, const geometry::AlphaMesh& mesh) const;
   void compute_elements(const FluidNodes& nodes, const geometry::AlphaMesh& mesh);
@@ -143,12 +154,14 @@ private:
   LaplaceSystem viscous_{LinearSolver::conjugate_gradients};  // the implicit viscous predictor: diagonally dominant
   // Scratch, kept between steps so that a step allocates nothing once sized.
   std::vector<P1Tetrahedron> elements_;
-  std::vector<char> held_;
+  std::vector<char> held_, surface_;  // p held; on the free surface
+  std::vector<double> surface_robin_;   // per node, the lumped Robin term of the weak free surface, m
   std::vector<double> lumped_, rhs_, held_values_, guess_;
   std::vector<double> viscosity_, convective_speed_, weights_;  // per tetrahedron
   std::vector<Eigen::Vector3d> forces_, pressure_forces_, predicted_, projection_, surface_weight_;
   std::vector<Eigen::Vector3d> convective_mean_, convective_rate_, convective_projection_;  // c̄ and (c̄·∇)u per tetrahedron, Π_c per node
   std::optional<double> volume_rate_target_;
+  double free_surface_distance_ = 0;
 };
 
 // FluidStepReport::convective_limit_s of the state as it is on a mesh of

@@ -74,20 +74,26 @@ LaplaceSystem::~LaplaceSystem() = default;
 void LaplaceSystem::set_iteration_limit(int iterations) { sparse_->cg.setMaxIterations(iterations); }
 
 void LaplaceSystem::assemble(const std::vector<Eigen::Vector3d>& nodes, const std::vector<std::array<int, 4>>& tetrahedra,
-                             const std::vector<char>& held, const std::vector<double>& weights, double mass_shift)
+                             const std::vector<char>& held, const std::vector<double>& weights, double mass_shift,
+                             const std::vector<double>& diagonal)
 {
+  if (!diagonal.empty() && diagonal.size() != nodes.size())
+    throw std::invalid_argument("LaplaceSystem: " + std::to_string(nodes.size()) + " nodes but " + std::to_string(diagonal.size()) +
+                                " diagonal entries");
+  std::vector<char> anchored = held;  // held, or with a diagonal term of its own
+  for (std::size_t a = 0; a < diagonal.size(); ++a) anchored[a] = anchored[a] || diagonal[a] > 0;
   if (!weights.empty() && weights.size() != tetrahedra.size())
     throw std::invalid_argument("LaplaceSystem: " + std::to_string(tetrahedra.size()) + " tetrahedra but " + std::to_string(weights.size()) +
                                 " weights");
   if (held.size() != nodes.size())
     throw std::invalid_argument("LaplaceSystem: " + std::to_string(nodes.size()) + " nodes but " + std::to_string(held.size()) +
                                 " held flags");
-  if (mass_shift == 0 && !pieces_without_held_node(nodes.size(), tetrahedra, held).empty())
+  if (mass_shift == 0 && !pieces_without_held_node(nodes.size(), tetrahedra, anchored).empty())
     throw std::runtime_error("LaplaceSystem: the Laplacian is singular: a fluid region has no node held at p = 0 "
                              "(no free surface, no outflow)");
   auto start = std::chrono::steady_clock::now();
   if (ready_ && nodes == factorised_nodes_ && tetrahedra == factorised_tetrahedra_ && held == factorised_held_ &&
-      weights == factorised_weights_ && mass_shift == factorised_shift_) {
+      weights == factorised_weights_ && mass_shift == factorised_shift_ && diagonal == factorised_diagonal_) {
     timings_ = Timings{};  // the same matrix: the factor stands
     return;
   }
@@ -174,6 +180,10 @@ void LaplaceSystem::assemble(const std::vector<Eigen::Vector3d>& nodes, const st
       slots_[16 * index + static_cast<std::size_t>(4 * a + b)] = static_cast<int>(std::lower_bound(first, last, row) - k.innerIndexPtr());
     });
   }
+  for (std::size_t a = 0; a < diagonal.size(); ++a) {
+    const int row = unknown_of_node_[a];
+    if (row >= 0 && diagonal[a] != 0) k.coeffRef(row, row) += diagonal[a];  // on the pattern: every unknown has its diagonal
+  }
   timings_.assemble_s = seconds_since(start);
   auto remember = [&] {
     factorised_nodes_ = nodes;
@@ -181,6 +191,7 @@ void LaplaceSystem::assemble(const std::vector<Eigen::Vector3d>& nodes, const st
     factorised_held_ = held;
     factorised_weights_ = weights;
     factorised_shift_ = mass_shift;
+    factorised_diagonal_ = diagonal;
     ready_ = true;
   };
 

@@ -53,8 +53,10 @@ public:
   // singular: with s = 0, a fluid region with no held node (a closed box full
   // of fluid with no free surface and no outflow fixes p only up to a
   // constant).
+  // diagonal: per node, added to A_aa (empty: none; a Robin boundary term,
+  // lumped); a piece with such a node is not singular.
   void assemble(const std::vector<Eigen::Vector3d>& nodes, const std::vector<std::array<int, 4>>& tetrahedra, const std::vector<char>& held,
-                const std::vector<double>& weights = {}, double mass_shift = 0);
+                const std::vector<double>& weights = {}, double mass_shift = 0, const std::vector<double>& diagonal = {});
 
   // x with A·x = rhs at the unknown nodes (rhs per node, in the units of
   // A·x; entries of held and mesh-free nodes are ignored) and x =
@@ -105,6 +107,7 @@ private:
   std::vector<char> factorised_held_;
   std::vector<double> factorised_weights_;
   double factorised_shift_ = 0;
+  std::vector<double> factorised_diagonal_;
   int analyses_ = 0, factorisations_ = 0;
   Timings timings_;
 };

@@ -21,6 +21,7 @@ std::unique_ptr<pfem::FluidDomain> build_fluid(const scene::Scene& scene)
   pfem::FluidDomainSettings settings;
   settings.alpha = f.alpha;
   settings.smoothing = f.smoothing;
+  settings.free_surface_distance = f.free_surface_distance;
   settings.volume_correction = f.volume_correction;
   settings.drop_wall_tetrahedra = false;  // the walls are the faces of a box around the fluid
   settings.pressure_solver = f.cholmod ? pfem::LinearSolver::cholesky : pfem::LinearSolver::conjugate_gradients;

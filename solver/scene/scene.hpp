@@ -178,6 +178,7 @@ struct FluidSettings {
   double courant;
   double alpha;
   double smoothing;           // of the way to the neighbours' mean, per step
+  double free_surface_distance;  // of a face size (FluidDomainSettings); 0: p held at the surface nodes
   bool volume_correction;
   bool eulerian;              // every node fixed
   std::optional<BoxFace> inflow_face, outflow_face;

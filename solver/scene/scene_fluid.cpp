@@ -39,6 +39,7 @@ FluidSettings fluid_settings(const ResolvedScene& r, const std::optional<Box>& d
   f.courant = r.real("fluid.courant");
   f.alpha = r.real("fluid.alpha");
   f.smoothing = r.real("fluid.smoothing");
+  f.free_surface_distance = r.real("fluid.free_surface_distance");
   f.volume_correction = std::get<bool>(r.values.at("fluid.volume_correction").value);
   f.cholmod = r.text("fluid.pressure_solver") == "cholmod";
   f.eulerian = std::get<bool>(r.values.at("fluid.eulerian").value);

@@ -311,6 +311,11 @@ const std::vector<KeySpec>& scene_keys()
            "Laplacian smoothing between remeshes (the paper's ALE mesh motion): after each step every interior node "
            "moves this fraction of the way to the mean of its neighbours, its velocity and pressure interpolated there "
            "(0: purely Lagrangian)."),
+      real("fluid.free_surface_distance", "-", 0.5, {0, 2, true, true},
+           "How p = 0 holds on the free surface. 0: held at the free-surface nodes, which then have no continuity "
+           "equation (the surface layer loses volume). Above 0: weakly, with every node's continuity equation kept: "
+           "the step's pressure increment falls linearly to zero this many face sizes beyond the surface nodes "
+           "(see docs/pfem.md)."),
       boolean("fluid.volume_correction", false,
               "Hold the fluid's volume at its initial value by a global correction of the free surface's normal velocity "
               "(one value for the whole surface each step, relaxing the drift over 10 steps; see docs/pfem.md). The volume "

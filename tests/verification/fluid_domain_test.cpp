@@ -102,8 +102,10 @@ TEST(FluidDomain, SmoothingImprovesTheMeshAndKeepsTheHydrostaticStateExact)
 }
 
 // A collapsing water column (the dam break's, 8 cells across, a = 5.715 cm),
-// in a box of free-slip walls, stepped to t = 0.08 s (T = 1.5).
-double column_volume_drift(bool corrected)
+// in a box of free-slip walls, stepped to t = 0.08 s (T = 1.5); the free
+// surface's p = 0 held at its nodes unless surface_distance > 0
+// (FluidDomainSettings::free_surface_distance).
+double column_volume_drift(bool corrected, double surface_distance = 0)
 {
   const double a = 0.05715, h = a / 8;
   FluidNodes nodes = fluid_box_nodes(Eigen::Vector3d::Zero(), Eigen::Vector3d(a, 2 * h, 2 * a), h, Eigen::Vector3d::Zero());
@@ -111,6 +113,7 @@ double column_volume_drift(bool corrected)
   settings.drop_wall_tetrahedra = false;
   settings.volume_correction = corrected;
   settings.volume_relaxation = 1;  // each step gives back all of the drift so far
+  settings.free_surface_distance = surface_distance;
   const Eigen::Vector3d upper(5 * a, 2 * h, 3 * a);
   settings.walls = box_walls(Eigen::Vector3d::Zero(), upper, true);
   const std::size_t count = nodes.size();
@@ -135,6 +138,19 @@ TEST(FluidDomain, VolumeCorrectionHoldsTheVolumeOfACollapsingColumn)
   std::printf("largest volume change to T = 1.5: %.3g%% without the correction, %.3g%% with it\n", 100 * free, 100 * held);
   EXPECT_LT(held, 0.01);
   EXPECT_GT(free, 5 * held) << "the correction, not the flow, holds the volume";
+}
+
+TEST(FluidDomain, WeakFreeSurfaceLosesLessThanHalfTheVolumeTheHeldOneLoses)
+{
+  // Water is incompressible. Held at p = 0, the free-surface nodes have no
+  // continuity equation and the surface layer lets volume go; the weak
+  // condition keeps every node's equation, so only the remeshing's loss (the
+  // alpha shape's, and merging's) and the splitting's remain.
+  const double held = column_volume_drift(false, 0), weak = column_volume_drift(false, 0.5);
+  std::printf("largest volume change to T = 1.5: %.3g%% with p held on the free surface, %.3g%% with the weak condition\n", 100 * held,
+              100 * weak);
+  EXPECT_GT(held, 0.05) << "the held surface's loss, which the weak condition is to remove, is there";
+  EXPECT_LT(weak, 0.5 * held);
 }
 
 TEST(FluidDomain, NodesCloserThanTheMergeDistanceAreMerged)
