@@ -17,6 +17,10 @@ Writes into DIR (default: plots/ in the current directory):
                      initial width a against T = t·√(2g/a), with Martin &
                      Moyce's dam-break points when the fluid started as an
                      a × 2a column (scenes/verify/dam_break.toml)
+  residual_column.png  fluid runs: the fluid's height at its back wall (the
+                     nodes on the initial fluid's x_min plane, from the
+                     frames) over 2a against τ = t·√(g/a), with Martin &
+                     Moyce's residual column for an a × 2a column
   fluid_volume.png   fluid runs: volume change against time
 A plot whose data no run has (e.g. power without a mill) is skipped with a
 note. Needs python3 with numpy, matplotlib and h5py (Debian packages).
@@ -215,6 +219,9 @@ def plot_bead_speed(runs, out):
 # Z = x/a (../shared/reference/VALIDATION.md §5).
 MARTIN_MOYCE_T = [0.41, 0.84, 1.19, 1.43, 1.63, 1.82, 1.97, 2.20, 2.32, 2.50, 2.64, 2.82, 2.96]
 MARTIN_MOYCE_Z = [1.11, 1.22, 1.44, 1.67, 1.89, 2.11, 2.33, 2.56, 2.78, 3.00, 3.22, 3.44, 3.67]
+# ... and the residual column H = h/(2a) at the back wall against τ = t·√(g/a).
+MARTIN_MOYCE_TAU = [0.56, 0.77, 0.93, 1.08, 1.28, 1.46, 1.66, 1.84, 2.00]
+MARTIN_MOYCE_H = [0.94, 0.89, 0.83, 0.78, 0.72, 0.67, 0.61, 0.56, 0.50]
 
 
 def fluid_runs(runs):
@@ -248,6 +255,50 @@ def plot_surge_front(runs, out):
     finish(fig, ax, out, "surge_front.png", "T = t·√(2g/a)", "Z = front / a", "Dam break: surge front")
 
 
+def frame_files(run):
+    """The run's frame files in order (paths)."""
+    frames = os.path.join(run, "frames")
+    if not os.path.isdir(frames):
+        return []
+    return [os.path.join(frames, n) for n in sorted(os.listdir(frames)) if n.startswith("frame_") and n.endswith(".h5")]
+
+
+def plot_residual_column(runs, out):
+    """Height of the fluid at its back wall (the nodes on the plane x = x_min
+    of the initial fluid, where the walls keep them) over twice the initial
+    width, frame by frame, against τ = t·√(g/a): the residual column of
+    Martin & Moyce when the fluid started as an a × 2a column."""
+    found = fluid_runs(runs)
+    if not found:
+        return "no run has a fluid"
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    column, drawn = False, False
+    for run, fluid, _ in found:
+        x0, x1, _, _, z0, z1 = fluid["initial_extent_m"]
+        a = x1 - x0
+        column = column or abs((z1 - z0) / a - 2) < 0.01
+        tau, height = [], []
+        for path in frame_files(run):
+            with h5py.File(path, "r") as frame:
+                if "fluid/position" not in frame:
+                    continue
+                x = frame["fluid/position"][()]
+                back = x[x[:, 0] < x0 + 1e-6 * a]
+                if len(back):
+                    tau.append(frame.attrs["time"] * math.sqrt(9.81 / a))
+                    height.append((back[:, 2].max() - z0) / (2 * a))
+        keep = [k for k, t in enumerate(tau) if t <= 2.1]
+        if keep:
+            ax.plot([tau[k] for k in keep], [height[k] for k in keep], "-", label=f"{label(run)} (a = {a:g} m)")
+            drawn = True
+    if not drawn:
+        plt.close(fig)
+        return "no fluid run has frames with nodes on its back wall"
+    if column:
+        ax.plot(MARTIN_MOYCE_TAU, MARTIN_MOYCE_H, "ko", label="Martin & Moyce (1952)")
+    finish(fig, ax, out, "residual_column.png", "τ = t·√(g/a)", "H = height at the back wall / 2a", "Dam break: residual column")
+
+
 def plot_fluid_volume(runs, out):
     found = fluid_runs(runs)
     if not found:
@@ -273,7 +324,7 @@ def main():
     os.makedirs(args.out, exist_ok=True)
     for name, make in (("power", plot_power), ("spectrum", plot_spectrum), ("wear per part", plot_wear_parts),
                        ("wear maps", plot_wear_maps), ("bead speed", plot_bead_speed), ("surge front", plot_surge_front),
-                       ("fluid volume", plot_fluid_volume)):
+                       ("residual column", plot_residual_column), ("fluid volume", plot_fluid_volume)):
         skipped = make(args.runs, args.out)
         plt.close("all")
         if skipped:

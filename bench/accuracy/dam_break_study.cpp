@@ -6,12 +6,13 @@
 // limit). The time origin is the release (T = 0 when the column
 // starts from rest with its hydrostatic pressure); no shift is applied.
 //
-// Usage: dam_break_study [CELLS] [--volume-correction] [--held-surface] [--layers N]
+// Usage: dam_break_study [CELLS] [--volume-correction] [--held-surface] [--layers N] [--height-csv FILE]
 // CELLS: nodes across the column width (default 10); --volume-correction
 // holds the volume (FluidDomainSettings); --held-surface holds p = 0 at the
 // free-surface nodes instead of the scene's weak condition
 // (fluid.free_surface_distance 0.5); --layers: node layers across the slab
-// (default 3).
+// (default 3); --height-csv writes the residual column's height against
+// Martin & Moyce's to FILE.
 // Prints a CSV table: T, Z, Martin & Moyce's Z, relative error, and a
 // summary line with steps, meshes, merged nodes and the volume change.
 
@@ -57,7 +58,7 @@ FluidDomain dam_break_water(const DamBreak& setup)
 }
 
 struct FrontHistory {
-  std::vector<double> time, front;  // s, m
+  std::vector<double> time, front, height;  // s, m, m (the column's height at the back wall)
   double initial_volume = 0, largest_volume_change = 0, remesh_volume_change = 0;
   long long removed_nodes = 0, added_nodes = 0;
   int steps = 0, remeshes = 0;
@@ -75,15 +76,26 @@ FrontHistory run_dam_break(const DamBreak& setup, double end_time)
       if (water.mesh().in_fluid[a]) x = std::max(x, water.nodes().position[a].x());
     return x;
   };
+  // The residual column: the highest fluid node on the back wall x = 0
+  // (within a hundredth of a spacing: nodes there are kept on it).
+  const double on_wall = 0.01 * setup.a / setup.cells;
+  auto height = [&] {
+    double z = 0;
+    for (std::size_t a = 0; a < water.nodes().size(); ++a)
+      if (water.mesh().in_fluid[a] && water.nodes().position[a].x() < on_wall) z = std::max(z, water.nodes().position[a].z());
+    return z;
+  };
   double time = 0, dt = std::min(1e-3, 0.5 * water.limits().stable_step());
   history.time.push_back(0);
   history.front.push_back(front());
+  history.height.push_back(height());
   while (time < end_time) {
     const FluidDomainReport report = water.advance(dt, gravity);
     time += dt;
     ++history.steps;
     history.time.push_back(time);
     history.front.push_back(front());
+    history.height.push_back(height());
     history.remesh_volume_change += report.remesh_volume_change;
     history.largest_volume_change = std::max(history.largest_volume_change, std::abs(report.volume / history.initial_volume - 1));
     dt = std::min(1e-3, 0.5 * report.step.stable_step());
@@ -94,14 +106,15 @@ FrontHistory run_dam_break(const DamBreak& setup, double end_time)
   return history;
 }
 
-double front_at(const FrontHistory& history, double t)
+// The value of `series` (one entry per history.time) at time t, linear in between.
+double value_at(const FrontHistory& history, const std::vector<double>& series, double t)
 {
   for (std::size_t s = 1; s < history.time.size(); ++s)
     if (history.time[s] >= t) {
       const double w = (t - history.time[s - 1]) / (history.time[s] - history.time[s - 1]);
-      return (1 - w) * history.front[s - 1] + w * history.front[s];
+      return (1 - w) * series[s - 1] + w * series[s];
     }
-  return history.front.back();
+  return series.back();
 }
 
 }  // namespace
@@ -111,6 +124,7 @@ int main(int argc, char** argv)
 {
   using namespace millsim::pfem;
   DamBreak setup{0.05715, 10, false, false, 3};
+  std::string height_csv;
   bool good = true;
   for (int k = 1; k < argc && good; ++k) {
     const std::string arg = argv[k];
@@ -118,6 +132,8 @@ int main(int argc, char** argv)
       setup.volume_correction = true;
     else if (arg == "--held-surface")
       setup.held_surface = true;
+    else if (arg == "--height-csv" && k + 1 < argc)
+      height_csv = argv[++k];
     else if (arg == "--layers" && k + 1 < argc)
       good = (setup.layers = std::atoi(argv[++k])) >= 2;
     else if (k == 1)
@@ -127,8 +143,8 @@ int main(int argc, char** argv)
   }
   if (!good) {
     std::fprintf(stderr,
-                 "usage: dam_break_study [CELLS] [--volume-correction] [--held-surface] [--layers N]   (CELLS: an integer of at "
-                 "least 2, default 10; N: at least 2, default 3)\n");
+                 "usage: dam_break_study [CELLS] [--volume-correction] [--held-surface] [--layers N] [--height-csv FILE]   (CELLS: "
+                 "an integer of at least 2, default 10; N: at least 2, default 3)\n");
     return 2;
   }
   const int cells = setup.cells;
@@ -138,8 +154,24 @@ int main(int argc, char** argv)
   const FrontHistory history = run_dam_break(setup, T.back() / scale);
   std::printf("T,Z,Z_martin_moyce,relative_error\n");
   for (std::size_t q = 0; q < T.size(); ++q) {
-    const double z = front_at(history, T[q] / scale) / setup.a;
+    const double z = value_at(history, history.front, T[q] / scale) / setup.a;
     std::printf("%.2f,%.4f,%.2f,%.4f\n", T[q], z, Z[q], z / Z[q] - 1);
+  }
+  if (!height_csv.empty()) {
+    // The residual column H = h/(2a) against τ = t·√(g/a) (VALIDATION.md §5).
+    const std::vector<double> tau{0.56, 0.77, 0.93, 1.08, 1.28, 1.46, 1.66, 1.84, 2.00};
+    const std::vector<double> H{0.94, 0.89, 0.83, 0.78, 0.72, 0.67, 0.61, 0.56, 0.50};
+    std::FILE* file = std::fopen(height_csv.c_str(), "w");
+    if (!file) {
+      std::fprintf(stderr, "dam_break_study: cannot write %s\n", height_csv.c_str());
+      return 1;
+    }
+    std::fprintf(file, "tau,H,H_martin_moyce,relative_error\n");
+    for (std::size_t q = 0; q < tau.size(); ++q) {
+      const double h = value_at(history, history.height, tau[q] / std::sqrt(9.81 / setup.a)) / (2 * setup.a);
+      std::fprintf(file, "%.2f,%.4f,%.2f,%.4f\n", tau[q], h, H[q], h / H[q] - 1);
+    }
+    std::fclose(file);
   }
   std::printf("# cells %d: %d steps, %d meshes, %lld nodes merged, %lld added, largest volume change %.4f, of it by remeshing %.4f\n", cells,
               history.steps, history.remeshes, history.removed_nodes, history.added_nodes, history.largest_volume_change,

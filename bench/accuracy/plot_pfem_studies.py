@@ -69,3 +69,23 @@ ax4.legend(fontsize=7)
 fig.tight_layout()
 fig.savefig(out / "pfem-accuracy.png", dpi=110)
 print(f"wrote {out / 'pfem-accuracy.png'}")
+
+# The residual column at the back wall, H = h/(2a) against τ = t·√(g/a).
+fig, ax = plt.subplots(figsize=(6.5, 4.6))
+first = True
+for k, cells in enumerate((10, 20, 30)):
+    for prefix, (style, note) in variants.items():
+        rows = list(csv.DictReader(open(out / f"dam-break-height-{prefix}{cells}.csv")))
+        tau = [float(r["tau"]) for r in rows]
+        if first:
+            ax.plot(tau, [float(r["H_martin_moyce"]) for r in rows], "ks", label="Martin & Moyce (1952)")
+            first = False
+        ax.plot(tau, [float(r["H"]) for r in rows], style, color=f"C{k}", ms=4, lw=0.8 if prefix == "held-" else 1.5,
+                label=f"a/{cells}{note}")
+ax.set_xlabel("τ = t·√(g/a)")
+ax.set_ylabel("residual column H = h/(2a) at the back wall")
+ax.set_title("Dam break: the collapsing column")
+ax.legend(fontsize=7)
+fig.tight_layout()
+fig.savefig(out / "dam-break-height.png", dpi=110)
+print(f"wrote {out / 'dam-break-height.png'}")

@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 namespace millsim::pfem {
 namespace {
@@ -101,31 +102,54 @@ TEST(FluidDomain, SmoothingImprovesTheMeshAndKeepsTheHydrostaticStateExact)
   }
 }
 
-// A collapsing water column (the dam break's, 8 cells across, a = 5.715 cm),
-// in a box of free-slip walls, stepped to t = 0.08 s (T = 1.5); the free
+// A collapsing water column (the dam break's, a = 5.715 cm), in a box of
+// free-slip walls, stepped to `end` (s); the free
 // surface's p = 0 held at its nodes unless surface_distance > 0
 // (FluidDomainSettings::free_surface_distance).
-double column_volume_drift(bool corrected, double surface_distance = 0)
+struct CollapsingColumn {
+  double largest_volume_change = 0;
+  std::vector<double> time, height;  // s, m: the highest fluid node on the back wall x = 0
+};
+
+constexpr double column_width = 0.05715;  // a, m (Martin & Moyce's 2.25 in)
+
+// With `as_the_scene`: smoothing 0.3, the drift given back over 10 steps
+// and the step min(1 ms, half the convective limit), as the scene and the
+// dam-break study run; else no smoothing, the drift given back every step
+// and steps of 0.8 ms. `cells` across the column.
+CollapsingColumn collapse_column(bool corrected, double surface_distance, double end, bool as_the_scene = false, int cells = 8)
 {
-  const double a = 0.05715, h = a / 8;
+  const double a = column_width, h = a / cells;
   FluidNodes nodes = fluid_box_nodes(Eigen::Vector3d::Zero(), Eigen::Vector3d(a, 2 * h, 2 * a), h, Eigen::Vector3d::Zero());
   FluidDomainSettings settings;
   settings.drop_wall_tetrahedra = false;
   settings.volume_correction = corrected;
-  settings.volume_relaxation = 1;  // each step gives back all of the drift so far
+  settings.volume_relaxation = as_the_scene ? 10 : 1;  // 1: each step gives back all of the drift so far
+  settings.smoothing = as_the_scene ? 0.3 : 0;
   settings.free_surface_distance = surface_distance;
   const Eigen::Vector3d upper(5 * a, 2 * h, 3 * a);
   settings.walls = box_walls(Eigen::Vector3d::Zero(), upper, true);
   const std::size_t count = nodes.size();
   FluidDomain water(std::move(nodes), std::vector<double>(count, h), Fluid::newtonian(1000.0, 1.052e-3), settings);
   const double start = water.volume();
-  double largest = 0;
-  for (int s = 0; s < 100; ++s) {
-    const FluidDomainReport report = water.advance(8e-4, Eigen::Vector3d(0, 0, -9.81));
-    largest = std::max(largest, std::abs(report.volume / start - 1));
+  CollapsingColumn column;
+  double dt = 8e-4, t = 0, dt_next = 0;
+  for (int s = 1; t < end - 1e-12; ++s) {
+    if (as_the_scene) dt = std::min(1e-3, 0.5 * (s == 1 ? water.limits().stable_step() : dt_next));
+    const FluidDomainReport report = water.advance(dt, Eigen::Vector3d(0, 0, -9.81));
+    t += dt;
+    dt_next = report.step.stable_step();
+    column.largest_volume_change = std::max(column.largest_volume_change, std::abs(report.volume / start - 1));
+    double top = 0;  // nodes that reach the wall are kept on it: within a hundredth of a spacing
+    for (std::size_t n = 0; n < water.nodes().size(); ++n)
+      if (water.mesh().in_fluid[n] && water.nodes().position[n].x() < 0.01 * h) top = std::max(top, water.nodes().position[n].z());
+    column.time.push_back(t);
+    column.height.push_back(top);
   }
-  return largest;
+  return column;
 }
+
+double column_volume_drift(bool corrected, double surface_distance = 0) { return collapse_column(corrected, surface_distance, 0.08).largest_volume_change; }
 
 TEST(FluidDomain, VolumeCorrectionHoldsTheVolumeOfACollapsingColumn)
 {
@@ -151,6 +175,33 @@ TEST(FluidDomain, WeakFreeSurfaceLosesLessThanHalfTheVolumeTheHeldOneLoses)
               100 * weak);
   EXPECT_GT(held, 0.05) << "the held surface's loss, which the weak condition is to remove, is there";
   EXPECT_LT(weak, 0.5 * held);
+}
+
+TEST(FluidDomain, CollapsingColumnWithItsVolumeHeldFollowsMartinAndMoyce)
+{
+  // VALIDATION.md §5: the residual column H = h/(2a) at the back wall of a
+  // column a wide and 2a high released at t = 0, against τ = t·√(g/a)
+  // (the time origin the release, no shift). The weak free surface and the
+  // volume correction with the scene's smoothing and step rule, at a/10 (as
+  // bench/accuracy/dam_break_study 10 --volume-correction). Bound 5%, the
+  // issue's for the dam break (docs/pfem.md: 3.9%, 2.4% and 4.7% at a/10,
+  // a/20 and a/30; a/8 is too coarse, 11% at τ = 2). The surge front of the
+  // same runs is 9–18% ahead of the experiment and is not asserted (not
+  // met, docs/pfem.md).
+  const std::vector<double> tau{0.56, 0.77, 0.93, 1.08, 1.28, 1.46, 1.66, 1.84, 2.00};
+  const std::vector<double> height{0.94, 0.89, 0.83, 0.78, 0.72, 0.67, 0.61, 0.56, 0.50};
+  const double a = column_width, scale = std::sqrt(9.81 / a);  // τ = t·scale
+  const CollapsingColumn column = collapse_column(true, 0.5, tau.back() / scale, true, 10);
+  EXPECT_LT(column.largest_volume_change, 0.02);  // the correction's work (1.9% at a/10 in the study)
+  for (std::size_t q = 0; q < tau.size(); ++q) {
+    const double t = tau[q] / scale;
+    std::size_t s = 1;
+    while (s + 1 < column.time.size() && column.time[s] < t) ++s;
+    const double w = (t - column.time[s - 1]) / (column.time[s] - column.time[s - 1]);
+    const double H = ((1 - w) * column.height[s - 1] + w * column.height[s]) / (2 * a);
+    std::printf("tau %.2f: H = %.3f, Martin & Moyce %.2f (%+.1f%%)\n", tau[q], H, height[q], 100 * (H / height[q] - 1));
+    EXPECT_NEAR(H, height[q], 0.05 * height[q]) << "tau = " << tau[q];
+  }
 }
 
 TEST(FluidDomain, NodesCloserThanTheMergeDistanceAreMerged)
