@@ -314,12 +314,11 @@ FluidStepReport FractionalStep::advance(FluidNodes& nodes, const geometry::Alpha
   }
   // A piece of fluid with no free surface and no outflow (a full, closed
   // container; a sliver cut off in a corner) fixes p only up to a constant:
-  // one of its nodes is held as the gauge.
-  {
-    std::vector<char> anchored = held_;
-    for (std::size_t a = 0; a < n; ++a) anchored[a] = anchored[a] || surface_[a];
-    for (const int a : pieces_without_held_node(n, tetrahedra, anchored)) held_[node(a)] = 1;
-  }
+  // one of its nodes is held as the gauge. held_or_surface: where p = 0
+  // holds strongly or weakly (and the first pressure holds it strongly).
+  std::vector<char> held_or_surface = held_;
+  for (std::size_t a = 0; a < n; ++a) held_or_surface[a] = held_or_surface[a] || surface_[a];
+  for (const int a : pieces_without_held_node(n, tetrahedra, held_or_surface)) held_[node(a)] = held_or_surface[node(a)] = 1;
 
   if (nodes.pressure.size() == n) {
     // Where p is held, pⁿ is 0 too: a node the remesh has just put on the
@@ -327,7 +326,7 @@ FluidStepReport FractionalStep::advance(FluidNodes& nodes, const geometry::Alpha
     // ∇pⁿ while δp = 0 there, and the step would apply a pressure the
     // boundary condition denies.
     for (std::size_t a = 0; a < n; ++a)
-      if (held_[a] || surface_[a]) nodes.pressure[a] = 0;
+      if (held_or_surface[a]) nodes.pressure[a] = 0;
   } else {
     // No pressure yet: the one in balance with the body forces, from
     // ∫∇N_a·∇p dV = ∫∇N_a·(ρ·g + f) dV (the weak form of ∇p = ρ·g + f, whose
@@ -342,9 +341,7 @@ FluidStepReport FractionalStep::advance(FluidNodes& nodes, const geometry::Alpha
       for (int b = 0; b < 4; ++b) body += 0.25 * at_or(nodes.volume_force, node(t[b]), zero);
       for (int a = 0; a < 4; ++a) rhs_[node(t[a])] += elements_[e].volume * elements_[e].gradient.row(a).dot(body);
     }
-    std::vector<char> held_surface = held_;
-    for (std::size_t a = 0; a < n; ++a) held_surface[a] = held_surface[a] || surface_[a];
-    poisson_.assemble(nodes.position, tetrahedra, held_surface);
+    poisson_.assemble(nodes.position, tetrahedra, held_or_surface);
     nodes.pressure = poisson_.solve(rhs_);
   }
 

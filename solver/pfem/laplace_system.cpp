@@ -80,14 +80,14 @@ void LaplaceSystem::assemble(const std::vector<Eigen::Vector3d>& nodes, const st
   if (!diagonal.empty() && diagonal.size() != nodes.size())
     throw std::invalid_argument("LaplaceSystem: " + std::to_string(nodes.size()) + " nodes but " + std::to_string(diagonal.size()) +
                                 " diagonal entries");
-  std::vector<char> anchored = held;  // held, or with a diagonal term of its own
-  for (std::size_t a = 0; a < diagonal.size(); ++a) anchored[a] = anchored[a] || diagonal[a] > 0;
   if (!weights.empty() && weights.size() != tetrahedra.size())
     throw std::invalid_argument("LaplaceSystem: " + std::to_string(tetrahedra.size()) + " tetrahedra but " + std::to_string(weights.size()) +
                                 " weights");
   if (held.size() != nodes.size())
     throw std::invalid_argument("LaplaceSystem: " + std::to_string(nodes.size()) + " nodes but " + std::to_string(held.size()) +
                                 " held flags");
+  std::vector<char> anchored = held;  // held, or with a diagonal term of its own
+  for (std::size_t a = 0; a < diagonal.size(); ++a) anchored[a] = anchored[a] || diagonal[a] > 0;
   if (mass_shift == 0 && !pieces_without_held_node(nodes.size(), tetrahedra, anchored).empty())
     throw std::runtime_error("LaplaceSystem: the Laplacian is singular: a fluid region has no node held at p = 0 "
                              "(no free surface, no outflow)");

@@ -2,8 +2,10 @@
 // The symmetric positive definite P1 systems of the fractional step, on the
 // fluid tetrahedra, solved by CHOLMOD or by conjugate gradients:
 //
-//   A_ab = Σ_e w_e·V_e·∇N_a·∇N_b + s·m_a·δ_ab,   m_a = Σ_e V_e/4 (lumped)
+//   A_ab = Σ_e w_e·V_e·∇N_a·∇N_b + (s·m_a + d_a)·δ_ab,   m_a = Σ_e V_e/4 (lumped)
 //
+// (d_a: an optional per-node diagonal, the lumped Robin term of the weak
+// free surface),
 // the pressure Poisson equation (paper Eq. 9: s = 0, p = 0 held on the free
 // surface and outflow, walls the natural Neumann boundary) and the implicit
 // viscous predictor (w_e = μ_e, s = ρ/Δt, the wall nodes held at the wall's

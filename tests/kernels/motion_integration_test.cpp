@@ -128,5 +128,54 @@ TEST(MotionIntegration, FusedKickAndDriftEqualsKickThenDriftBitwise)
     }
 }
 
+TEST(MotionIntegration, DeferredHalfKickIsTheSameVelocityVerletStep)
+{
+  // Velocity Verlet's closing half kick of one step and the opening one of
+  // the next use the same forces, so applying both at once (the leapfrog
+  // form) is the same scheme: after 100 steps with the closing kicks
+  // deferred, and one last half kick to bring the velocities to the full
+  // step, the state agrees with the plain kick-drift-kick one to round-off
+  // (1e-12 relative: 100 steps of sums whose terms differ in their last
+  // bits), and differs by the half kick without that last one.
+  const auto initial = spread_of_particles(50);
+  ParticleState plain = coupling::upload_particles(initial), deferred = coupling::upload_particles(initial);
+  const Vector3 g{0.4, -1.0, -9.81};
+  for (ParticleState* s : {&plain, &deferred}) {
+    const auto force = s->force;
+    const auto torque = s->torque;
+    Kokkos::parallel_for(
+        "test::loads", range(s->size()), KOKKOS_LAMBDA(const int i) {
+          force(i, 0) = 1e-4 * (i + 1);
+          torque(i, 2) = 1e-9 * (i + 1);
+        });
+  }
+  const Real dt = 1e-4;
+  for (int k = 0; k < 100; ++k) {
+    kick_and_drift(plain, g, dt);
+    half_kick(plain, g, dt);
+    kick_and_drift(deferred, g, dt, k > 0);
+  }
+  // Copies (create_mirror allocates even on a host backend, where a mirror
+  // view would be the state itself).
+  auto x_behind = Kokkos::create_mirror(deferred.position);
+  auto v_behind = Kokkos::create_mirror(deferred.velocity);
+  Kokkos::deep_copy(x_behind, deferred.position);
+  Kokkos::deep_copy(v_behind, deferred.velocity);
+  half_kick(deferred, g, dt);
+  auto xa = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), plain.position);
+  auto va = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), plain.velocity);
+  auto wa = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), plain.angular_velocity);
+  auto vb = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), deferred.velocity);
+  auto wb = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), deferred.angular_velocity);
+  for (std::size_t i = 0; i < plain.size(); ++i)
+    for (int d = 0; d < 3; ++d) {
+      EXPECT_NEAR(x_behind(i, d), xa(i, d), 1e-12 * (std::abs(xa(i, d)) + 1e-3));
+      EXPECT_NEAR(vb(i, d), va(i, d), 1e-12 * (std::abs(va(i, d)) + 1e-3));
+      EXPECT_NEAR(wb(i, d), wa(i, d), 1e-12 * (std::abs(wa(i, d)) + 1e-3));
+    }
+  // Before the last half kick the velocity is half a step of gravity behind.
+  EXPECT_NEAR(va(0, 2) - v_behind(0, 2), 0.5 * dt * g[2], 1e-12);
+}
+
 }  // namespace
 }  // namespace millsim

@@ -140,6 +140,40 @@ TEST(LaplaceSystem, HeldValuesAndTheMassShiftGiveTheClosedForms)
   for (std::size_t i = 0; i < c.nodes.size(); ++i) EXPECT_NEAR(constant[i], value, 1e-12) << i;
 }
 
+TEST(LaplaceSystem, DiagonalRobinTermGivesTheClosedForm)
+{
+  // −∇²p = 0 in the unit cube with ∂p/∂n = g on the floor (n = −z: p falls
+  // by g per metre upwards), ∂p/∂n = −β·p on the top face and no flux on
+  // the sides: p = g/β + g·(1 − z), linear, which P1 holds exactly. Weakly,
+  // ∫∇N·∇p + β·∮_top N p = g·∮_floor N: the top's term lumped into the
+  // diagonal (exact for p constant on the face), no node held (the
+  // diagonal anchors the system). Both solvers, to 1e-10 of values of
+  // order 1 (the iteration's relative residual is 1e-10).
+  const CubeMesh c = unit_cube(6);
+  const double beta = 4.0, g = 0.5;
+  std::vector<double> top(c.nodes.size(), 0.0), rhs(c.nodes.size(), 0.0);
+  for (const auto& f : c.mesh.boundary_faces) {
+    const Eigen::Vector3d &x0 = c.nodes[f[0]], &x1 = c.nodes[f[1]], &x2 = c.nodes[f[2]];
+    const double third = 0.5 * (x1 - x0).cross(x2 - x0).norm() / 3;
+    const bool on_top = x0.z() > 1 - 1e-12 && x1.z() > 1 - 1e-12 && x2.z() > 1 - 1e-12;
+    const bool on_floor = x0.z() < 1e-12 && x1.z() < 1e-12 && x2.z() < 1e-12;
+    for (int a : f) {
+      if (on_top) top[a] += beta * third;
+      if (on_floor) rhs[a] += g * third;
+    }
+  }
+  const std::vector<char> none(c.nodes.size(), 0);
+  for (LinearSolver solver : {LinearSolver::cholesky, LinearSolver::conjugate_gradients}) {
+    LaplaceSystem system(solver);
+    system.assemble(c.nodes, c.mesh.tetrahedra, none, {}, 0, top);
+    const std::vector<double> p = system.solve(rhs);
+    for (std::size_t i = 0; i < c.nodes.size(); ++i) EXPECT_NEAR(p[i], g / beta + g * (1 - c.nodes[i].z()), 1e-10) << i;
+  }
+  // Without the diagonal nothing anchors it: refused as singular.
+  LaplaceSystem system;
+  EXPECT_THROW(system.assemble(c.nodes, c.mesh.tetrahedra, none), std::runtime_error);
+}
+
 TEST(LaplaceSystem, ConjugateGradientsMatchCholeskyAndFallBackWhenTheyStall)
 {
   // The manufactured problem's system solved both ways: the same answer to
