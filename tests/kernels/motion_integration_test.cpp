@@ -98,20 +98,26 @@ TEST(MotionIntegration, ConstantForceAndTorqueMatchClosedForm)
   }
 }
 
+// A force along x and a torque about z growing with the index (particle i
+// gets (i + 1)·1e-4 N and (i + 1)·1e-9 N·m).
+void load(const ParticleState& s)
+{
+  const auto force = s.force;
+  const auto torque = s.torque;
+  Kokkos::parallel_for(
+      "test::loads", range(s.size()), KOKKOS_LAMBDA(const int i) {
+        force(i, 0) = 1e-4 * (i + 1);
+        torque(i, 2) = 1e-9 * (i + 1);
+      });
+}
+
 TEST(MotionIntegration, FusedKickAndDriftEqualsKickThenDriftBitwise)
 {
   const auto initial = spread_of_particles(50);
   ParticleState a = coupling::upload_particles(initial), b = coupling::upload_particles(initial);
   const Vector3 g{0.4, -1.0, -9.81};
-  for (ParticleState* s : {&a, &b}) {
-    const auto force = s->force;
-    const auto torque = s->torque;
-    Kokkos::parallel_for(
-        "test::loads", range(s->size()), KOKKOS_LAMBDA(const int i) {
-          force(i, 0) = 1e-4 * i;
-          torque(i, 2) = 1e-9 * i;
-        });
-  }
+  load(a);
+  load(b);
   for (int k = 0; k < 100; ++k) {
     half_kick(a, g, 1e-4);
     drift(a, 1e-4);
@@ -140,15 +146,8 @@ TEST(MotionIntegration, DeferredHalfKickIsTheSameVelocityVerletStep)
   const auto initial = spread_of_particles(50);
   ParticleState plain = coupling::upload_particles(initial), deferred = coupling::upload_particles(initial);
   const Vector3 g{0.4, -1.0, -9.81};
-  for (ParticleState* s : {&plain, &deferred}) {
-    const auto force = s->force;
-    const auto torque = s->torque;
-    Kokkos::parallel_for(
-        "test::loads", range(s->size()), KOKKOS_LAMBDA(const int i) {
-          force(i, 0) = 1e-4 * (i + 1);
-          torque(i, 2) = 1e-9 * (i + 1);
-        });
-  }
+  load(plain);
+  load(deferred);
   const Real dt = 1e-4;
   for (int k = 0; k < 100; ++k) {
     kick_and_drift(plain, g, dt);
