@@ -6,7 +6,8 @@
 // step (the symbolic analysis is kept). The pressure Poisson equation by
 // CHOLMOD or by Jacobi-preconditioned conjugate gradients; the viscous
 // predictor always by conjugate gradients. Counters: the pressure system's
-// assembly, factorisation (CG: the preconditioner) and solve within the step.
+// assembly, factorisation (CG: the preconditioner) and solve within the step;
+// the free surface's p = 0 held, or weak as in the scenes (weak_surface_*).
 // PressureSystem: the pressure assembly and solve alone, to 1e6 nodes with
 // conjugate gradients (CHOLMOD's factor of 1e6 nodes would not fit). Issue target on 2
 // cores: one full step of 1e5 nodes under 1 s. (1e6 nodes are not run: the
@@ -44,13 +45,16 @@ pfem::FluidNodes water_box(std::int64_t count, double h)
   return nodes;
 }
 
-void FluidStep(benchmark::State& state, pfem::LinearSolver pressure_solver)
+// surface_distance: the free surface's condition (FractionalStep::
+// set_free_surface_distance; 0: p held there, 0.5: the scenes' weak one).
+void FluidStep(benchmark::State& state, pfem::LinearSolver pressure_solver, double surface_distance)
 {
   const double h = 1e-3;
   pfem::FluidNodes nodes = water_box(state.range(0), h);
   const geometry::AlphaMesh mesh = geometry::alpha_mesh(nodes.position, std::vector<double>(nodes.size(), h), 1.3);
   const pfem::Fluid water = pfem::Fluid::newtonian(1000.0, 1.052e-3);
   pfem::FractionalStep step(pressure_solver);
+  step.set_free_surface_distance(surface_distance);
   step.advance(nodes, mesh, water, Eigen::Vector3d(0, 0, -9.81), 1e-4);  // the first pressure and the analyses
   double assemble = 0, factorise = 0, solve = 0;
   for (auto _ : state) {
@@ -106,8 +110,13 @@ BENCHMARK_CAPTURE(PressureSystem, conjugate_gradients, pfem::LinearSolver::conju
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-BENCHMARK_CAPTURE(FluidStep, pressure_cholesky, pfem::LinearSolver::cholesky)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(FluidStep, pressure_conjugate_gradients, pfem::LinearSolver::conjugate_gradients)
+BENCHMARK_CAPTURE(FluidStep, pressure_cholesky, pfem::LinearSolver::cholesky, 0.0)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(FluidStep, pressure_conjugate_gradients, pfem::LinearSolver::conjugate_gradients, 0.0)
+    ->Arg(10000)
+    ->Arg(100000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(FluidStep, weak_surface_conjugate_gradients, pfem::LinearSolver::conjugate_gradients, 0.5)
     ->Arg(10000)
     ->Arg(100000)
     ->Unit(benchmark::kMillisecond)
