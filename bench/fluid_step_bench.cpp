@@ -10,8 +10,9 @@
 // the free surface's p = 0 held, or weak as in the scenes (weak_surface_*).
 // PressureSystem: the pressure assembly and solve alone, to 1e6 nodes with
 // conjugate gradients (CHOLMOD's factor of 1e6 nodes would not fit). Issue target on 2
-// cores: one full step of 1e5 nodes under 1 s. (1e6 nodes are not run: the
-// two Cholesky factors of a 3D mesh that size would take tens of GB.)
+// cores: one full step of 1e5 nodes under 1 s. The full step at 1e6 nodes
+// runs with conjugate gradients only (the two Cholesky factors of a 3D mesh
+// that size would take tens of GB), one iteration: it takes about a minute.
 
 #include "geometry/alpha_mesh.hpp"
 #include "solver/pfem/fractional_step.hpp"
@@ -114,6 +115,11 @@ BENCHMARK_CAPTURE(FluidStep, pressure_cholesky, pfem::LinearSolver::cholesky, 0.
 BENCHMARK_CAPTURE(FluidStep, pressure_conjugate_gradients, pfem::LinearSolver::conjugate_gradients, 0.0)
     ->Arg(10000)
     ->Arg(100000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(FluidStep, pressure_conjugate_gradients_one_step, pfem::LinearSolver::conjugate_gradients, 0.0)
+    ->Arg(1000000)
+    ->Iterations(1)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK_CAPTURE(FluidStep, weak_surface_conjugate_gradients, pfem::LinearSolver::conjugate_gradients, 0.5)
