@@ -4,7 +4,9 @@ for each fluid.courant, the run's status, the step and time it stopped at,
 the front's largest error against Martin & Moyce over the tabulated T it
 reached, the volume change and the wall time.
 
-Usage: dam_break_time_steps.py MILLSIM OUT_CSV
+Usage: dam_break_time_steps.py MILLSIM OUT_CSV [KEY=VALUE...]
+(KEY=VALUE: further --set overrides of the scene, e.g.
+fluid.volume_correction=false)
 """
 import csv
 import json
@@ -15,6 +17,7 @@ import tempfile
 from pathlib import Path
 
 millsim, out_csv = sys.argv[1], Path(sys.argv[2])
+overrides = [arg for kv in sys.argv[3:] for arg in ("--set", kv)]
 scene = Path(__file__).resolve().parents[2] / "scenes" / "verify" / "dam_break.toml"
 a = 0.05715  # the column's width in the scene, m
 scale = math.sqrt(2 * 9.81 / a)  # T = t·scale
@@ -26,7 +29,7 @@ for courant in (0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.7, 1.0):
     with tempfile.TemporaryDirectory() as run:
         # output every 4 ms (at least the largest step, 3.8 ms at Courant 1)
         done = subprocess.run([millsim, "run", str(scene), "--out", run, "--quiet", "--set", f"fluid.courant={courant}",
-                               "--set", "output.interval=0.004"], capture_output=True, text=True)
+                               "--set", "output.interval=0.004", *overrides], capture_output=True, text=True)
         summary = json.load(open(Path(run) / "summary.json"))
         with open(Path(run) / "timeseries.csv") as f:
             table = list(csv.reader(f))
