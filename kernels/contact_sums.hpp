@@ -14,19 +14,9 @@ struct ContactSums {
   long long touching;
   Real work;  // J, absorbed by the contacts this step
   KOKKOS_INLINE_FUNCTION ContactSums() : max_ratio(0), worst(-1), touching(0), work(0) {}
-  // One contact with overlap ratio δ/r_min in which `particle` takes part,
-  // absorbing `absorbed` J this step.
-  KOKKOS_INLINE_FUNCTION void record(Real ratio, int particle, Real absorbed)
-  {
-    touching += 1;
-    work += absorbed;
-    if (ratio > max_ratio) {
-      max_ratio = ratio;
-      worst = particle;
-    }
-  }
-  // The same for overlap δ over the smaller radius r_min, dividing only for
-  // a new deepest contact (one division per contact saved).
+  // One contact with overlap δ (m), r_min the smaller radius (m), in which
+  // `particle` takes part, absorbing `absorbed` J this step; the ratio δ/r_min
+  // is divided out only for a new deepest contact.
   KOKKOS_INLINE_FUNCTION void record_overlap(Real overlap, Real r_min, int particle, Real absorbed)
   {
     touching += 1;

@@ -265,7 +265,7 @@ MeshContactSummary mesh_contact_forces(const ParticleState& state, MeshWalls& wa
           if (wear_coefficient > 0 && r.normal_force > 0)
             Kokkos::atomic_add(&wear(contact.triangle),
                                wear_coefficient * r.normal_force * norm(r.tangential_velocity) * dt / area(contact.triangle));
-          acc.contacts.record(g.overlap / r_i, i, r.absorbed_power * dt);
+          acc.contacts.record_overlap(g.overlap, r_i, i, r.absorbed_power * dt);
         }
         for (int k = 0; k < mesh_contacts_per_particle; ++k) history(i, k) = after[k];
         add_to_row(force, i, f);

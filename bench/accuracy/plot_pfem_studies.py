@@ -27,18 +27,26 @@ ax1.set_title("Poiseuille start-up at t = 0.1·H²/ν: error against Δt")
 ax2.set_xlabel("wall time of the run [s] (2 cores; ms runs are noisy)")
 ax2.set_title("… and against cost")
 
-first = True
 variants = {"": ("o-", ""), "corrected-": ("s--", ", volume held"), "held-": ("x:", ", p held on the surface")}
-for k, cells in enumerate((10, 20, 30)):
-    for prefix, (style, note) in variants.items():
-        path = out / f"dam-break-study-{prefix}{cells}.csv"
-        rows = [r for r in csv.reader(open(path)) if r and not r[0].startswith("#") and r[0] != "T"]
-        t = [float(r[0]) for r in rows]
-        if first:
-            ax3.plot(t, [float(r[2]) for r in rows], "ks", label="Martin & Moyce (1952)")
-            first = False
-        ax3.plot(t, [float(r[1]) for r in rows], style, color=f"C{k}", ms=4, lw=0.8 if prefix == "held-" else 1.5,
-                 label=f"a/{cells}{note}")
+
+
+def plot_variants(ax, table, x, y, experiment):
+    """Each resolution and variant of a dam-break table (docs/<table>-<variant><cells>.csv,
+    comment lines skipped) as y against x, with the experiment's column once."""
+    first = True
+    for k, cells in enumerate((10, 20, 30)):
+        for prefix, (style, note) in variants.items():
+            with open(out / f"{table}-{prefix}{cells}.csv") as f:
+                rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
+            xs = [float(r[x]) for r in rows]
+            if first:
+                ax.plot(xs, [float(r[experiment]) for r in rows], "ks", label="Martin & Moyce (1952)")
+                first = False
+            ax.plot(xs, [float(r[y]) for r in rows], style, color=f"C{k}", ms=4, lw=0.8 if prefix == "held-" else 1.5,
+                    label=f"a/{cells}{note}")
+
+
+plot_variants(ax3, "dam-break-study", "T", "Z", "Z_martin_moyce")
 ax3.set_xlabel("T = t·√(2g/a)")
 ax3.set_ylabel("surge front Z = x/a")
 ax3.set_title("Dam break (not met: see docs/pfem.md)")
@@ -72,16 +80,7 @@ print(f"wrote {out / 'pfem-accuracy.png'}")
 
 # The residual column at the back wall, H = h/(2a) against τ = t·√(g/a).
 fig, ax = plt.subplots(figsize=(6.5, 4.6))
-first = True
-for k, cells in enumerate((10, 20, 30)):
-    for prefix, (style, note) in variants.items():
-        rows = list(csv.DictReader(open(out / f"dam-break-height-{prefix}{cells}.csv")))
-        tau = [float(r["tau"]) for r in rows]
-        if first:
-            ax.plot(tau, [float(r["H_martin_moyce"]) for r in rows], "ks", label="Martin & Moyce (1952)")
-            first = False
-        ax.plot(tau, [float(r["H"]) for r in rows], style, color=f"C{k}", ms=4, lw=0.8 if prefix == "held-" else 1.5,
-                label=f"a/{cells}{note}")
+plot_variants(ax, "dam-break-height", "tau", "H", "H_martin_moyce")
 ax.set_xlabel("τ = t·√(g/a)")
 ax.set_ylabel("residual column H = h/(2a) at the back wall")
 ax.set_title("Dam break: the collapsing column")

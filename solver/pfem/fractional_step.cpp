@@ -314,11 +314,11 @@ FluidStepReport FractionalStep::advance(FluidNodes& nodes, const geometry::Alpha
   }
   // A piece of fluid with no free surface and no outflow (a full, closed
   // container; a sliver cut off in a corner) fixes p only up to a constant:
-  // one of its nodes is held as the gauge. held_or_surface: where p = 0
+  // one of its nodes is held as the gauge. held_or_surface_: where p = 0
   // holds strongly or weakly (and the first pressure holds it strongly).
-  std::vector<char> held_or_surface = held_;
-  for (std::size_t a = 0; a < n; ++a) held_or_surface[a] = held_or_surface[a] || surface_[a];
-  for (const int a : pieces_without_held_node(n, tetrahedra, held_or_surface)) held_[node(a)] = held_or_surface[node(a)] = 1;
+  held_or_surface_.resize(n);
+  for (std::size_t a = 0; a < n; ++a) held_or_surface_[a] = held_[a] || surface_[a];
+  for (const int a : pieces_without_held_node(n, tetrahedra, held_or_surface_)) held_[node(a)] = held_or_surface_[node(a)] = 1;
 
   if (nodes.pressure.size() == n) {
     // Where p is held, pⁿ is 0 too: a node the remesh has just put on the
@@ -326,7 +326,7 @@ FluidStepReport FractionalStep::advance(FluidNodes& nodes, const geometry::Alpha
     // ∇pⁿ while δp = 0 there, and the step would apply a pressure the
     // boundary condition denies.
     for (std::size_t a = 0; a < n; ++a)
-      if (held_or_surface[a]) nodes.pressure[a] = 0;
+      if (held_or_surface_[a]) nodes.pressure[a] = 0;
   } else {
     // No pressure yet: the one in balance with the body forces, from
     // ∫∇N_a·∇p dV = ∫∇N_a·(ρ·g + f) dV (the weak form of ∇p = ρ·g + f, whose
@@ -341,7 +341,7 @@ FluidStepReport FractionalStep::advance(FluidNodes& nodes, const geometry::Alpha
       for (int b = 0; b < 4; ++b) body += 0.25 * at_or(nodes.volume_force, node(t[b]), zero);
       for (int a = 0; a < 4; ++a) rhs_[node(t[a])] += elements_[e].volume * elements_[e].gradient.row(a).dot(body);
     }
-    poisson_.assemble(nodes.position, tetrahedra, held_or_surface);
+    poisson_.assemble(nodes.position, tetrahedra, held_or_surface_);
     nodes.pressure = poisson_.solve(rhs_);
   }
 
@@ -414,14 +414,15 @@ FluidStepReport FractionalStep::advance(FluidNodes& nodes, const geometry::Alpha
   if (weak_surface) {
     // The Robin term carries the weight 1 + ρτ/Δt of the Laplacian it
     // closes: the mean of the node's tetrahedra.
-    std::vector<double> weight_sum(n, 0.0), count(n, 0.0);
+    node_weight_.assign(n, 0.0);
+    node_tetrahedra_.assign(n, 0);
     for (std::size_t e = 0; e < elements_.size(); ++e)
       for (int a : tetrahedra[e]) {
-        weight_sum[node(a)] += weights_[e];
-        count[node(a)] += 1;
+        node_weight_[node(a)] += weights_[e];
+        ++node_tetrahedra_[node(a)];
       }
     for (std::size_t a = 0; a < n; ++a)
-      if (count[a] > 0) surface_robin_[a] *= weight_sum[a] / count[a];
+      if (node_tetrahedra_[a] > 0) surface_robin_[a] *= node_weight_[a] / node_tetrahedra_[a];
     poisson_.assemble(nodes.position, tetrahedra, held_, weights_, 0, surface_robin_);
   } else {
     poisson_.assemble(nodes.position, tetrahedra, held_, weights_);

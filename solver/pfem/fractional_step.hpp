@@ -154,8 +154,10 @@ private:
   LaplaceSystem viscous_{LinearSolver::conjugate_gradients};  // the implicit viscous predictor: diagonally dominant
   // Scratch, kept between steps so that a step allocates nothing once sized.
   std::vector<P1Tetrahedron> elements_;
-  std::vector<char> held_, surface_;  // p held; on the free surface
+  std::vector<char> held_, surface_, held_or_surface_;  // p held; on the free surface; either
   std::vector<double> surface_robin_;   // per node, the lumped Robin term of the weak free surface, m
+  std::vector<double> node_weight_;     // per node, Σ of its tetrahedra's pressure weights (weak surface)
+  std::vector<int> node_tetrahedra_;    // per node, how many tetrahedra it is in (weak surface)
   std::vector<double> lumped_, rhs_, held_values_, guess_;
   std::vector<double> viscosity_, convective_speed_, weights_;  // per tetrahedron
   std::vector<Eigen::Vector3d> forces_, pressure_forces_, predicted_, projection_, surface_weight_;

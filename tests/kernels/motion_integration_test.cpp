@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 
 namespace millsim {
@@ -98,26 +99,29 @@ TEST(MotionIntegration, ConstantForceAndTorqueMatchClosedForm)
   }
 }
 
-// A force along x and a torque about z growing with the index (particle i
-// gets (i + 1)·1e-4 N and (i + 1)·1e-9 N·m).
-void load(const ParticleState& s)
+// Two copies of the same 50 particles, each with a force along x and a
+// torque about z growing with the index (particle i gets (i + 1)·1e-4 N and
+// (i + 1)·1e-9 N·m).
+std::array<ParticleState, 2> two_loaded_copies()
 {
-  const auto force = s.force;
-  const auto torque = s.torque;
-  Kokkos::parallel_for(
-      "test::loads", range(s.size()), KOKKOS_LAMBDA(const int i) {
-        force(i, 0) = 1e-4 * (i + 1);
-        torque(i, 2) = 1e-9 * (i + 1);
-      });
+  const auto initial = spread_of_particles(50);
+  std::array<ParticleState, 2> copies{coupling::upload_particles(initial), coupling::upload_particles(initial)};
+  for (const ParticleState& s : copies) {
+    const auto force = s.force;
+    const auto torque = s.torque;
+    Kokkos::parallel_for(
+        "test::loads", range(s.size()), KOKKOS_LAMBDA(const int i) {
+          force(i, 0) = 1e-4 * (i + 1);
+          torque(i, 2) = 1e-9 * (i + 1);
+        });
+  }
+  return copies;
 }
 
 TEST(MotionIntegration, FusedKickAndDriftEqualsKickThenDriftBitwise)
 {
-  const auto initial = spread_of_particles(50);
-  ParticleState a = coupling::upload_particles(initial), b = coupling::upload_particles(initial);
+  auto [a, b] = two_loaded_copies();
   const Vector3 g{0.4, -1.0, -9.81};
-  load(a);
-  load(b);
   for (int k = 0; k < 100; ++k) {
     half_kick(a, g, 1e-4);
     drift(a, 1e-4);
@@ -143,11 +147,8 @@ TEST(MotionIntegration, DeferredHalfKickIsTheSameVelocityVerletStep)
   // step, the state agrees with the plain kick-drift-kick one to round-off
   // (1e-12 relative: 100 steps of sums whose terms differ in their last
   // bits), and differs by the half kick without that last one.
-  const auto initial = spread_of_particles(50);
-  ParticleState plain = coupling::upload_particles(initial), deferred = coupling::upload_particles(initial);
+  auto [plain, deferred] = two_loaded_copies();
   const Vector3 g{0.4, -1.0, -9.81};
-  load(plain);
-  load(deferred);
   const Real dt = 1e-4;
   for (int k = 0; k < 100; ++k) {
     kick_and_drift(plain, g, dt);
