@@ -169,7 +169,10 @@ TEST(FluidDomain, WeakFreeSurfaceLosesLessThanHalfTheVolumeTheHeldOneLoses)
   // Water is incompressible. Held at p = 0, the free-surface nodes have no
   // continuity equation and the surface layer lets volume go; the weak
   // condition keeps every node's equation, so only the remeshing's loss (the
-  // alpha shape's, and merging's) and the splitting's remain.
+  // alpha shape's, and merging's) and the splitting's remain. Bounds: with p
+  // held the steps' loss at the surface rows was 65% of the total and 75%
+  // of that at the held rows (docs/pfem.md), so removing it must take away
+  // at least half; 5% makes sure the held loss is there to remove.
   const double held = column_volume_drift(false, 0), weak = column_volume_drift(false, 0.5);
   std::printf("largest volume change to T = 1.5: %.3g%% with p held on the free surface, %.3g%% with the weak condition\n", 100 * held,
               100 * weak);
@@ -192,7 +195,11 @@ TEST(FluidDomain, CollapsingColumnWithItsVolumeHeldFollowsMartinAndMoyce)
   const std::vector<double> height{0.94, 0.89, 0.83, 0.78, 0.72, 0.67, 0.61, 0.56, 0.50};
   const double a = column_width, scale = std::sqrt(9.81 / a);  // τ = t·scale
   const CollapsingColumn column = collapse_column(true, 0.5, tau.back() / scale, true, 10);
-  EXPECT_LT(column.largest_volume_change, 0.02);  // the correction's work (1.9% at a/10 in the study)
+  // The correction gives the drift back over 10 steps, so what the remeshes
+  // of the last 10 steps lost is still missing: at about 0.07% per remesh
+  // (docs/pfem.md, a/10) and a remesh nearly every step, up to about 1%,
+  // twice that for the larger losses of the thinning surge.
+  EXPECT_LT(column.largest_volume_change, 0.02);
   for (std::size_t q = 0; q < tau.size(); ++q) {
     const double t = tau[q] / scale;
     std::size_t s = 1;
