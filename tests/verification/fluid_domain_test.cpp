@@ -170,9 +170,10 @@ TEST(FluidDomain, WeakFreeSurfaceLosesLessThanHalfTheVolumeTheHeldOneLoses)
   // continuity equation and the surface layer lets volume go; the weak
   // condition keeps every node's equation, so only the remeshing's loss (the
   // alpha shape's, and merging's) and the splitting's remain. Bounds: with p
-  // held the steps' loss at the surface rows was 65% of the total and 75%
-  // of that at the held rows (docs/pfem.md), so removing it must take away
-  // at least half; 5% makes sure the held loss is there to remove.
+  // held, 65% of the loss was in the steps and 75% of that at the held rows
+  // (docs/pfem.md: about half of the whole), which the weak condition
+  // removes, and fewer nodes then crowd into close pairs for the remeshes to
+  // merge: below half; 5% makes sure the held loss is there to remove.
   const double held = column_volume_drift(false, 0), weak = column_volume_drift(false, 0.5);
   std::printf("largest volume change to T = 1.5: %.3g%% with p held on the free surface, %.3g%% with the weak condition\n", 100 * held,
               100 * weak);
