@@ -111,6 +111,13 @@ BENCHMARK_CAPTURE(PressureSystem, conjugate_gradients, pfem::LinearSolver::conju
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+BENCHMARK_CAPTURE(PressureSystem, multigrid, pfem::LinearSolver::multigrid)
+    ->Arg(10000)
+    ->Arg(100000)
+    ->Arg(1000000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 BENCHMARK_CAPTURE(FluidStep, pressure_cholesky, pfem::LinearSolver::cholesky, 0.0)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(FluidStep, pressure_conjugate_gradients, pfem::LinearSolver::conjugate_gradients, 0.0)
     ->Arg(10000)
@@ -120,6 +127,11 @@ BENCHMARK_CAPTURE(FluidStep, pressure_conjugate_gradients, pfem::LinearSolver::c
 BENCHMARK_CAPTURE(FluidStep, pressure_conjugate_gradients_one_step, pfem::LinearSolver::conjugate_gradients, 0.0)
     ->Arg(1000000)
     ->Iterations(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(FluidStep, weak_surface_multigrid, pfem::LinearSolver::multigrid, 0.5)
+    ->Arg(10000)
+    ->Arg(100000)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK_CAPTURE(FluidStep, weak_surface_conjugate_gradients, pfem::LinearSolver::conjugate_gradients, 0.5)

@@ -10,6 +10,7 @@ add_library(millsim_solver STATIC
   dem/insertion.cpp
   dem/mesh_parts.cpp
   dem/saved_bed.cpp
+  pfem/algebraic_multigrid.cpp
   pfem/fluid_box.cpp
   pfem/fluid_domain.cpp
   pfem/fractional_step.cpp

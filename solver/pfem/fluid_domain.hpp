@@ -94,7 +94,7 @@ struct FluidDomainSettings {
   // continuity equations and with them much of the volume).
   double free_surface_distance = 0;
   std::optional<FluidSection> inflow, outflow;
-  LinearSolver pressure_solver = LinearSolver::conjugate_gradients;
+  LinearSolver pressure_solver = LinearSolver::multigrid;
 };
 
 struct FluidDomainReport {

@@ -105,7 +105,7 @@ class FractionalStep {
 public:
   // pressure: how the pressure Poisson equation is solved (the viscous
   // predictor always uses conjugate gradients); bench_fluid_step times both.
-  explicit FractionalStep(LinearSolver pressure = LinearSolver::conjugate_gradients) : poisson_(pressure) {}
+  explicit FractionalStep(LinearSolver pressure = LinearSolver::multigrid) : poisson_(pressure) {}
 
   // Throws std::invalid_argument for per-node arrays of the wrong size,
   // FluidDivergence when the step leaves a non-finite value.

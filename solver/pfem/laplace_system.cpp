@@ -1,5 +1,6 @@
 #include "laplace_system.hpp"
 
+#include "algebraic_multigrid.hpp"
 #include "p1_tetrahedron.hpp"
 
 #include <Eigen/IterativeLinearSolvers>
@@ -10,6 +11,7 @@
 #include <chrono>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace millsim::pfem {
 
@@ -30,6 +32,8 @@ struct LaplaceSystem::Sparse {
   // with a vector on every OpenMP thread (a one-triangle product on one).
   Eigen::SparseMatrix<double, Eigen::RowMajor, int> symmetric;
   Eigen::ConjugateGradient<Eigen::SparseMatrix<double, Eigen::RowMajor, int>, Eigen::Lower | Eigen::Upper> cg;
+  AlgebraicMultigrid multigrid;
+  int iteration_limit = 0;  // 0: twice the unknowns (Eigen's default)
 };
 
 std::vector<int> pieces_without_held_node(std::size_t node_count, const std::vector<std::array<int, 4>>& tetrahedra, const std::vector<char>& held)
@@ -57,6 +61,9 @@ std::vector<int> pieces_without_held_node(std::size_t node_count, const std::vec
 
 namespace {
 
+// Where the iterative solves stop: |b − A·x| ≤ 1e-10·|b|.
+constexpr double relative_tolerance = 1e-10;
+
 double seconds_since(std::chrono::steady_clock::time_point start)
 {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -67,11 +74,15 @@ double seconds_since(std::chrono::steady_clock::time_point start)
 LaplaceSystem::LaplaceSystem(LinearSolver solver)
   : solver_(solver), cholmod_(std::make_unique<Cholmod>()), sparse_(std::make_unique<Sparse>())
 {
-  sparse_->cg.setTolerance(1e-10);
+  sparse_->cg.setTolerance(relative_tolerance);
 }
 LaplaceSystem::~LaplaceSystem() = default;
 
-void LaplaceSystem::set_iteration_limit(int iterations) { sparse_->cg.setMaxIterations(iterations); }
+void LaplaceSystem::set_iteration_limit(int iterations)
+{
+  sparse_->cg.setMaxIterations(iterations);
+  sparse_->iteration_limit = iterations;
+}
 
 void LaplaceSystem::assemble(const std::vector<Eigen::Vector3d>& nodes, const std::vector<std::array<int, 4>>& tetrahedra,
                              const std::vector<char>& held, const std::vector<double>& weights, double mass_shift,
@@ -93,7 +104,7 @@ void LaplaceSystem::assemble(const std::vector<Eigen::Vector3d>& nodes, const st
                              "(no free surface, no outflow)");
   auto start = std::chrono::steady_clock::now();
   if (ready_ && nodes == factorised_nodes_ && tetrahedra == factorised_tetrahedra_ && held == factorised_held_ &&
-      weights == factorised_weights_ && mass_shift == factorised_shift_ && diagonal == factorised_diagonal_) {
+      weights == factorised_weights_ && mass_shift == factorised_shift_ && diagonal == factorised_diagonal_ && !multigrid_stale_) {
     timings_ = Timings{};  // the same matrix: the factor stands
     return;
   }
@@ -195,10 +206,22 @@ void LaplaceSystem::assemble(const std::vector<Eigen::Vector3d>& nodes, const st
     ready_ = true;
   };
 
-  if (solver_ == LinearSolver::conjugate_gradients) {
+  if (solver_ != LinearSolver::cholesky) {
     start = std::chrono::steady_clock::now();
     sparse_->symmetric = k.selfadjointView<Eigen::Upper>();
-    sparse_->cg.compute(sparse_->symmetric);  // the Jacobi preconditioner
+    if (solver_ == LinearSolver::multigrid) {
+      // The hierarchy of the last build serves while the structure stands
+      // (the nodes have only moved) and the iterations have not grown by
+      // half: a preconditioner need only be symmetric positive definite and
+      // close to A⁻¹, and its set-up costs about as much as a solve.
+      if (!same_structure || !sparse_->multigrid.built() || multigrid_stale_) {
+        sparse_->multigrid.build(sparse_->symmetric);
+        ++multigrid_builds_;
+        multigrid_baseline_ = 0;
+        multigrid_stale_ = false;
+      }
+    } else
+      sparse_->cg.compute(sparse_->symmetric);  // the Jacobi preconditioner
     timings_.factorise_s = seconds_since(start);
     cholesky_current_ = false;
   } else {
@@ -274,14 +297,28 @@ std::vector<double> LaplaceSystem::solve(const std::vector<double>& rhs, const s
   if (!held_values.empty())
     for (std::size_t q = 0; q < held_coupling_row_.size(); ++q)
       b[static_cast<std::size_t>(held_coupling_row_[q])] -= held_coupling_value_[q] * held_values[static_cast<std::size_t>(held_coupling_node_[q])];
-  if (solver_ == LinearSolver::conjugate_gradients && !cholesky_current_) {
+  if (solver_ != LinearSolver::cholesky && !cholesky_current_) {
     Eigen::VectorXd start_at = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(b.size()));
     if (!guess.empty())
       for (std::size_t u = 0; u < b.size(); ++u) start_at[static_cast<Eigen::Index>(u)] = guess[static_cast<std::size_t>(unknown_node_[u])];
-    const Eigen::VectorXd solution =
-        sparse_->cg.solveWithGuess(Eigen::Map<const Eigen::VectorXd>(b.data(), static_cast<Eigen::Index>(b.size())), start_at);
-    timings_.iterations += sparse_->cg.iterations();
-    if (sparse_->cg.info() == Eigen::Success) {
+    const Eigen::Map<const Eigen::VectorXd> right(b.data(), static_cast<Eigen::Index>(b.size()));
+    Eigen::VectorXd solution;
+    bool converged = false;
+    if (solver_ == LinearSolver::multigrid) {
+      const int limit = sparse_->iteration_limit > 0 ? sparse_->iteration_limit : 2 * static_cast<int>(b.size());
+      solution = std::move(start_at);
+      const int iterations = sparse_->multigrid.solve(sparse_->symmetric, right, solution, relative_tolerance, limit, converged);
+      timings_.iterations += iterations;
+      if (multigrid_baseline_ == 0)
+        multigrid_baseline_ = iterations;
+      else if (2 * iterations > 3 * multigrid_baseline_ + 4)  // grown by half (and by more than 2): rebuild at the next assembly
+        multigrid_stale_ = true;
+    } else {
+      solution = sparse_->cg.solveWithGuess(right, start_at);
+      timings_.iterations += sparse_->cg.iterations();
+      converged = sparse_->cg.info() == Eigen::Success;
+    }
+    if (converged) {
       for (std::size_t u = 0; u < b.size(); ++u) x[static_cast<std::size_t>(unknown_node_[u])] = solution[static_cast<Eigen::Index>(u)];
       timings_.solve_s += seconds_since(start);
       return x;

@@ -36,11 +36,13 @@ namespace millsim::pfem {
 std::vector<int> pieces_without_held_node(std::size_t node_count, const std::vector<std::array<int, 4>>& tetrahedra, const std::vector<char>& held);
 
 // How the system is solved: a sparse Cholesky factorisation (CHOLMOD), or
-// conjugate gradients with a diagonal (Jacobi) preconditioner (Eigen) to a
-// relative residual of 1e-10, which is far faster where the system is
-// dominated by its diagonal, as the viscous predictor's ρ·M_L/Δt is, and
-// falls back to CHOLMOD when it does not converge.
-enum class LinearSolver { cholesky, conjugate_gradients };
+// conjugate gradients to a relative residual of 1e-10 with a diagonal
+// (Jacobi) preconditioner (Eigen), which is far faster where the system is
+// dominated by its diagonal, as the viscous predictor's ρ·M_L/Δt is, or with
+// one V-cycle of algebraic multigrid (algebraic_multigrid.hpp), whose
+// iterations barely grow with N, for the pressure Poisson equation. Both
+// iterative ones fall back to CHOLMOD when they do not converge.
+enum class LinearSolver { cholesky, conjugate_gradients, multigrid };
 
 class LaplaceSystem {
 public:
@@ -76,6 +78,7 @@ public:
   int unknowns() const { return static_cast<int>(unknown_node_.size()); }
   int analyses() const { return analyses_; }            // symbolic analyses so far
   int factorisations() const { return factorisations_; }  // numerical factorisations so far
+  int multigrid_builds() const { return multigrid_builds_; }  // multigrid hierarchies built so far
 
   struct Timings {
     double assemble_s = 0, analyse_s = 0, factorise_s = 0;
@@ -110,7 +113,9 @@ private:
   std::vector<double> factorised_weights_;
   double factorised_shift_ = 0;
   std::vector<double> factorised_diagonal_;
-  int analyses_ = 0, factorisations_ = 0;
+  int analyses_ = 0, factorisations_ = 0, multigrid_builds_ = 0;
+  int multigrid_baseline_ = 0;    // iterations of the first solve with the present hierarchy
+  bool multigrid_stale_ = false;  // a later solve took half as many more: rebuild
   Timings timings_;
 };
 

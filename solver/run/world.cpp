@@ -24,7 +24,9 @@ std::unique_ptr<pfem::FluidDomain> build_fluid(const scene::Scene& scene)
   settings.free_surface_distance = f.free_surface_distance;
   settings.volume_correction = f.volume_correction;
   settings.drop_wall_tetrahedra = false;  // the walls are the faces of a box around the fluid
-  settings.pressure_solver = f.cholmod ? pfem::LinearSolver::cholesky : pfem::LinearSolver::conjugate_gradients;
+  settings.pressure_solver = f.pressure_solver == "cholmod"               ? pfem::LinearSolver::cholesky
+                             : f.pressure_solver == "conjugate_gradients" ? pfem::LinearSolver::conjugate_gradients
+                                                                          : pfem::LinearSolver::multigrid;
   const Eigen::Vector3d lower = vector(scene.domain->lower), upper = vector(scene.domain->upper);
   // The faces for inflow and outflow are sections, not walls.
   const auto section = [&](const scene::BoxFace& face, double rate) {

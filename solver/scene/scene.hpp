@@ -183,7 +183,7 @@ struct FluidSettings {
   bool eulerian;              // every node fixed
   std::optional<BoxFace> inflow_face, outflow_face;
   double inflow_rate;         // m³/s
-  bool cholmod;               // else conjugate gradients
+  std::string pressure_solver;  // fluid.pressure_solver: "multigrid", "conjugate_gradients" or "cholmod"
   // U of the time step's estimate: max(|initial_velocity|, √(2·|g|·H)), m/s.
   double speed_scale;
 };

@@ -41,7 +41,7 @@ FluidSettings fluid_settings(const ResolvedScene& r, const std::optional<Box>& d
   f.smoothing = r.real("fluid.smoothing");
   f.free_surface_distance = r.real("fluid.free_surface_distance");
   f.volume_correction = std::get<bool>(r.values.at("fluid.volume_correction").value);
-  f.cholmod = r.text("fluid.pressure_solver") == "cholmod";
+  f.pressure_solver = r.text("fluid.pressure_solver");
   f.eulerian = std::get<bool>(r.values.at("fluid.eulerian").value);
   f.inflow_rate = 0;
   for (const char* section : {"inflow", "outflow"}) {

@@ -326,9 +326,9 @@ const std::vector<KeySpec>& scene_keys()
       required_choice("fluid.inflow.face", {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"}, "The domain face the fluid enters through."),
       required_real("fluid.inflow.rate", "m³/s", positive(), "Volumetric inflow rate (paper Sec. 3.4: 0.24 m³/h = 6.667e-5 m³/s)."),
       required_choice("fluid.outflow.face", {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"}, "The domain face the fluid leaves through."),
-      choice("fluid.pressure_solver", {"conjugate_gradients", "cholmod"},
-             "The pressure Poisson solve: Jacobi-preconditioned conjugate gradients (falls back to CHOLMOD when it "
-             "stalls), or CHOLMOD's Cholesky factorisation."),
+      choice("fluid.pressure_solver", {"multigrid", "conjugate_gradients", "cholmod"},
+             "The pressure Poisson solve: conjugate gradients preconditioned by smoothed-aggregation algebraic multigrid "
+             "or by Jacobi (both fall back to CHOLMOD when they stall), or CHOLMOD's Cholesky factorisation."),
   };
   return keys;
 }

@@ -186,20 +186,24 @@ TEST(FluidDomain, CollapsingColumnWithItsVolumeHeldFollowsMartinAndMoyce)
   // VALIDATION.md §5: the residual column H = h/(2a) at the back wall of a
   // column a wide and 2a high released at t = 0, against τ = t·√(g/a)
   // (the time origin the release, no shift). The weak free surface and the
-  // volume correction with the scene's smoothing and step rule, at a/10 (as
-  // bench/accuracy/dam_break_study 10 --volume-correction). Bound 5%, the
+  // volume correction with the scene's smoothing and step rule, at a/20 (as
+  // bench/accuracy/dam_break_study 20 --volume-correction). Bound 5%, the
   // issue's for the dam break (docs/pfem.md: 3.9%, 2.4% and 4.7% at a/10,
-  // a/20 and a/30; a/8 is too coarse, 11% at τ = 2). The surge front of the
+  // a/20 and a/30; a/8 is too coarse, 11% at τ = 2). Not a/10: there the
+  // highest node on the wall, late in the collapse, turns on round-off (the
+  // two pressure solvers, each to a relative residual of 1e-10, gave +2.0%
+  // and +7.4% at τ = 2), while at a/20 they agree within 0.4%. The surge front of the
   // same runs is 9–18% ahead of the experiment and is not asserted (not
   // met, docs/pfem.md).
   const std::vector<double> tau{0.56, 0.77, 0.93, 1.08, 1.28, 1.46, 1.66, 1.84, 2.00};
   const std::vector<double> height{0.94, 0.89, 0.83, 0.78, 0.72, 0.67, 0.61, 0.56, 0.50};
   const double a = column_width, scale = std::sqrt(9.81 / a);  // τ = t·scale
-  const CollapsingColumn column = collapse_column(true, 0.5, tau.back() / scale, true, 10);
+  const CollapsingColumn column = collapse_column(true, 0.5, tau.back() / scale, true, 20);
   // The correction gives the drift back over 10 steps, so what the remeshes
   // of the last 10 steps lost is still missing: at about 0.07% per remesh
-  // (docs/pfem.md, a/10) and a remesh nearly every step, up to about 1%,
-  // twice that for the larger losses of the thinning surge.
+  // at a/10, less at a/20 (docs/pfem.md: 11% over about 180 and 360
+  // remeshes) and a remesh nearly every step, up to about 1%, twice that
+  // for the larger losses of the thinning surge (measured: 0.70% at a/20).
   EXPECT_LT(column.largest_volume_change, 0.02);
   for (std::size_t q = 0; q < tau.size(); ++q) {
     const double t = tau[q] / scale;

@@ -113,6 +113,50 @@ TEST(LaplaceSystem, AnalysisIsKeptWhileThePatternIsAndTheRefactorisationIsRight)
   EXPECT_EQ(poisson.solve(load)[c.nodes.size() / 2], 0.0);
 }
 
+TEST(LaplaceSystem, MultigridHierarchyIsKeptWhileThePatternIsAndTheSolveIsOfTheNewMatrix)
+{
+  // As above with the multigrid: the stretched cube's matrix is s·K (V by
+  // s³, ∇N by 1/s), so p comes back divided by s, to the
+  // iteration's 1e-10 (1e-9 of the largest value: the condition number of
+  // a 12³ lattice); the hierarchy built before the stretch preconditions the
+  // solve after it. Holding one more node builds a new one.
+  CubeMesh c = unit_cube(12);
+  std::vector<double> load(c.nodes.size(), 1.0);
+  LaplaceSystem poisson(LinearSolver::multigrid);
+  poisson.assemble(c.nodes, c.mesh.tetrahedra, c.mesh.on_boundary);
+  const std::vector<double> before = poisson.solve(load);
+  const double s = 1.3;
+  for (auto& x : c.nodes) x *= s;
+  poisson.assemble(c.nodes, c.mesh.tetrahedra, c.mesh.on_boundary);
+  EXPECT_EQ(poisson.multigrid_builds(), 1);
+  const std::vector<double> after = poisson.solve(load);
+  EXPECT_EQ(poisson.last_timings().fallbacks, 0);
+  double scale = 0;
+  for (double v : before) scale = std::max(scale, std::abs(v));
+  for (std::size_t i = 0; i < before.size(); ++i) EXPECT_NEAR(after[i], before[i] / s, 1e-9 * scale) << i;
+  // Weights 1000 times larger in one half: the hierarchy of the uniform
+  // matrix now takes more than half as many iterations again, and the next
+  // assembly builds a new one, though the structure stands.
+  std::vector<double> weights(c.mesh.tetrahedra.size(), 1.0);
+  for (std::size_t e = 0; e < weights.size(); ++e)
+    if (c.nodes[c.mesh.tetrahedra[e][0]].x() < 0.5 * s) weights[e] = 1e3;
+  poisson.assemble(c.nodes, c.mesh.tetrahedra, c.mesh.on_boundary, weights);
+  poisson.solve(load);
+  const long long stale_iterations = poisson.last_timings().iterations;
+  poisson.assemble(c.nodes, c.mesh.tetrahedra, c.mesh.on_boundary, weights);
+  EXPECT_EQ(poisson.multigrid_builds(), 2);
+  poisson.solve(load);
+  EXPECT_LT(poisson.last_timings().iterations, stale_iterations);
+
+  const std::size_t inside = (5 * 12 + 5) * 12 + 5;  // node (5, 5, 5)
+  ASSERT_FALSE(c.mesh.on_boundary[inside]);
+  std::vector<char> held = c.mesh.on_boundary;
+  held[inside] = 1;
+  poisson.assemble(c.nodes, c.mesh.tetrahedra, held);
+  EXPECT_EQ(poisson.multigrid_builds(), 3);
+  EXPECT_EQ(poisson.solve(load)[inside], 0.0);
+}
+
 TEST(LaplaceSystem, HeldValuesAndTheMassShiftGiveTheClosedForms)
 {
   // A linear field is harmonic and P1 holds it exactly: held on the cube's
@@ -163,7 +207,7 @@ TEST(LaplaceSystem, DiagonalRobinTermGivesTheClosedForm)
     }
   }
   const std::vector<char> none(c.nodes.size(), 0);
-  for (LinearSolver solver : {LinearSolver::cholesky, LinearSolver::conjugate_gradients}) {
+  for (LinearSolver solver : {LinearSolver::cholesky, LinearSolver::conjugate_gradients, LinearSolver::multigrid}) {
     LaplaceSystem system(solver);
     system.assemble(c.nodes, c.mesh.tetrahedra, none, {}, 0, top);
     const std::vector<double> p = system.solve(rhs);
@@ -174,28 +218,35 @@ TEST(LaplaceSystem, DiagonalRobinTermGivesTheClosedForm)
   EXPECT_THROW(system.assemble(c.nodes, c.mesh.tetrahedra, none), std::runtime_error);
 }
 
-TEST(LaplaceSystem, ConjugateGradientsMatchCholeskyAndFallBackWhenTheyStall)
+TEST(LaplaceSystem, IterativeSolvesMatchCholeskyAndFallBackWhenTheyStall)
 {
   // The manufactured problem's system solved both ways: the same answer to
   // the iteration's tolerance (relative residual 1e-10; 1e-9 of the O(1)
-  // solution allows for the condition number of a 9³ lattice Laplacian).
-  // With the iteration limit at 2, conjugate gradients stall, and the solve
-  // must fall back to CHOLMOD and give the direct answer.
-  const CubeMesh c = unit_cube(8);
+  // solution allows for the condition number of a 12³ lattice Laplacian,
+  // whose 10³ unknowns are more than the multigrid's coarsest level takes
+  // directly). With the iteration limit at 2, conjugate gradients (Jacobi
+  // or multigrid preconditioned) stall, and the solve must fall back to
+  // CHOLMOD and give the direct answer.
+  const CubeMesh c = unit_cube(12);
   std::vector<double> rhs(c.nodes.size());
   for (std::size_t i = 0; i < rhs.size(); ++i) rhs[i] = 1 + c.nodes[i].x();
-  LaplaceSystem direct, iterative(LinearSolver::conjugate_gradients), stalled(LinearSolver::conjugate_gradients);
-  stalled.set_iteration_limit(2);
-  for (LaplaceSystem* system : {&direct, &iterative, &stalled}) system->assemble(c.nodes, c.mesh.tetrahedra, c.mesh.on_boundary);
-  const std::vector<double> expected = direct.solve(rhs), by_cg = iterative.solve(rhs), by_fallback = stalled.solve(rhs);
-  EXPECT_EQ(iterative.last_timings().fallbacks, 0);
-  EXPECT_GT(iterative.last_timings().iterations, 2);
-  EXPECT_EQ(stalled.last_timings().fallbacks, 1);
+  LaplaceSystem direct;
+  direct.assemble(c.nodes, c.mesh.tetrahedra, c.mesh.on_boundary);
+  const std::vector<double> expected = direct.solve(rhs);
   double scale = 0;
   for (double v : expected) scale = std::max(scale, std::abs(v));
-  for (std::size_t i = 0; i < rhs.size(); ++i) {
-    EXPECT_NEAR(by_cg[i], expected[i], 1e-9 * scale) << i;
-    EXPECT_NEAR(by_fallback[i], expected[i], 1e-12 * scale) << i;
+  for (LinearSolver solver : {LinearSolver::conjugate_gradients, LinearSolver::multigrid}) {
+    LaplaceSystem iterative(solver), stalled(solver);
+    stalled.set_iteration_limit(2);
+    for (LaplaceSystem* system : {&iterative, &stalled}) system->assemble(c.nodes, c.mesh.tetrahedra, c.mesh.on_boundary);
+    const std::vector<double> by_iteration = iterative.solve(rhs), by_fallback = stalled.solve(rhs);
+    EXPECT_EQ(iterative.last_timings().fallbacks, 0);
+    EXPECT_GT(iterative.last_timings().iterations, 2);
+    EXPECT_EQ(stalled.last_timings().fallbacks, 1);
+    for (std::size_t i = 0; i < rhs.size(); ++i) {
+      EXPECT_NEAR(by_iteration[i], expected[i], 1e-9 * scale) << i;
+      EXPECT_NEAR(by_fallback[i], expected[i], 1e-12 * scale) << i;
+    }
   }
 }
 
