@@ -3,16 +3,20 @@
 // and 1e5 water nodes on a fixed mesh: a cubic lattice of spacing h
 // jittered by ±0.2·h, α = 1.3, no-slip walls on the sides and the floor,
 // open at the top; the nodes move, so both systems are refactorised every
-// step (the symbolic analysis is kept). The pressure Poisson equation by
-// CHOLMOD or by Jacobi-preconditioned conjugate gradients; the viscous
-// predictor always by conjugate gradients. Counters: the pressure system's
-// assembly, factorisation (CG: the preconditioner) and solve within the step;
-// the free surface's p = 0 held, or weak as in the scenes (weak_surface_*).
+// step (the symbolic analysis and the multigrid hierarchy are kept, as
+// between two remeshes). The pressure Poisson equation by CHOLMOD, by
+// Jacobi-preconditioned conjugate gradients or by multigrid-preconditioned
+// ones (the default); the viscous predictor always by Jacobi conjugate
+// gradients. Counters: the pressure system's assembly, factorisation
+// (iterative solvers: the preconditioner) and solve within the step; the
+// free surface's p = 0 held, or weak as in the scenes (weak_surface_*).
 // PressureSystem: the pressure assembly and solve alone, to 1e6 nodes with
-// conjugate gradients (CHOLMOD's factor of 1e6 nodes would not fit). Issue target on 2
-// cores: one full step of 1e5 nodes under 1 s. The full step at 1e6 nodes
-// runs with conjugate gradients only (the two Cholesky factors of a 3D mesh
-// that size would take tens of GB), one iteration: it takes about a minute.
+// the iterative solvers (CHOLMOD's factor of 1e6 nodes would not fit), and
+// the first assembly's cost (a new pattern: CHOLMOD's analysis, or the
+// multigrid hierarchy, as after a remesh). Issue target on 2 cores: one
+// full step of 1e5 nodes under 1 s. The full step at 1e6 nodes runs with
+// the iterative solvers only (the two Cholesky factors of a 3D mesh that
+// size would take tens of GB), one iteration.
 
 #include "geometry/alpha_mesh.hpp"
 #include "solver/pfem/fractional_step.hpp"
@@ -85,7 +89,8 @@ void PressureSystem(benchmark::State& state, pfem::LinearSolver solver)
   for (std::size_t a = 0; a < nodes.size(); ++a) held[a] = mesh.on_boundary[a] && !nodes.wall[a];
   const std::vector<double> rhs(nodes.size(), 1.0);
   pfem::LaplaceSystem system(solver);
-  system.assemble(nodes.position, mesh.tetrahedra, held);  // the pattern (and CHOLMOD's analysis)
+  system.assemble(nodes.position, mesh.tetrahedra, held);  // the pattern (and CHOLMOD's analysis, or the multigrid hierarchy)
+  const double first_assembly = system.last_timings().assemble_s + system.last_timings().analyse_s + system.last_timings().factorise_s;
   double assemble = 0, solve = 0;
   long long iterations = 0;
   for (auto _ : state) {
@@ -101,6 +106,7 @@ void PressureSystem(benchmark::State& state, pfem::LinearSolver solver)
   state.counters["assemble_and_factorise_s"] = assemble / calls;
   state.counters["solve_s"] = solve / calls;
   state.counters["cg_iterations"] = static_cast<double>(iterations) / calls;
+  state.counters["first_assembly_s"] = first_assembly;  // with a new pattern, as after a remesh
 }
 
 BENCHMARK_CAPTURE(PressureSystem, cholesky, pfem::LinearSolver::cholesky)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -125,6 +131,11 @@ BENCHMARK_CAPTURE(FluidStep, pressure_conjugate_gradients, pfem::LinearSolver::c
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK_CAPTURE(FluidStep, pressure_conjugate_gradients_one_step, pfem::LinearSolver::conjugate_gradients, 0.0)
+    ->Arg(1000000)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(FluidStep, pressure_multigrid_one_step, pfem::LinearSolver::multigrid, 0.0)
     ->Arg(1000000)
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond)

@@ -38,4 +38,5 @@ millsim_test(dem_verification_tests verification
   verification/mesh_wall_test.cpp)
 millsim_test(pfem_verification_tests verification verification/algebraic_multigrid_test.cpp verification/channel_flow_test.cpp verification/fluid_domain_test.cpp verification/hydrostatic_test.cpp
   verification/pipe_flow_test.cpp
-  verification/laplace_system_test.cpp)
+  verification/laplace_system_test.cpp
+  verification/taylor_couette_test.cpp)

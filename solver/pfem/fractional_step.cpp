@@ -32,9 +32,7 @@ std::size_t node(int index) { return static_cast<std::size_t>(index); }
 // G_ij = ∂u_i/∂x_j of the P1 velocity on tetrahedron t.
 Eigen::Matrix3d velocity_gradient_of(const FluidNodes& nodes, const std::array<int, 4>& t, const P1Tetrahedron& element)
 {
-  Eigen::Matrix<double, 4, 3> u;
-  for (int b = 0; b < 4; ++b) u.row(b) = nodes.velocity[node(t[b])].transpose();
-  return u.transpose() * element.gradient;
+  return p1_gradient(element, {nodes.velocity[node(t[0])], nodes.velocity[node(t[1])], nodes.velocity[node(t[2])], nodes.velocity[node(t[3])]});
 }
 
 // h_e = (6√2·V)^⅓, the edge of the regular tetrahedron of volume V.

@@ -31,4 +31,12 @@ inline P1Tetrahedron p1_tetrahedron(const std::array<Eigen::Vector3d, 4>& x)
   return t;
 }
 
+// G_ij = ∂u_i/∂x_j of the P1 field with nodal values u on the tetrahedron.
+inline Eigen::Matrix3d p1_gradient(const P1Tetrahedron& element, const std::array<Eigen::Vector3d, 4>& u)
+{
+  Eigen::Matrix<double, 4, 3> values;
+  for (int b = 0; b < 4; ++b) values.row(b) = u[static_cast<std::size_t>(b)].transpose();
+  return values.transpose() * element.gradient;
+}
+
 }  // namespace millsim::pfem

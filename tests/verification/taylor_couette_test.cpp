@@ -1,0 +1,184 @@
+// Taylor–Couette flow (VALIDATION.md §4): fluid between an inner cylinder
+// turning at Ω and an outer one at rest, laminar, far below the onset of
+// Taylor vortices, on fixed (Eulerian) PFEM nodes. The end effects are
+// avoided rather than subtracted: the annulus is closed at the top and the
+// bottom by free-slip planes, which carry no torque, so that the flow is
+// the infinitely long cylinders' Couette flow. The fluid torque on each
+// cylinder comes from the consistent wall reaction (solver/pfem/wall_load).
+
+#include "solver/pfem/fractional_step.hpp"
+#include "solver/pfem/wall_load.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace millsim::pfem {
+namespace {
+
+const double pi = std::acos(-1.0);
+constexpr double inner_radius = 0.02, outer_radius = 0.03;  // R1, R2, m
+constexpr int cells = 8;                                    // across the gap
+constexpr double spacing = (outer_radius - inner_radius) / cells;
+constexpr int layers = 2;  // of nodes spacing apart in z, between the slip planes
+constexpr double height = layers * spacing;
+
+struct Couette {
+  FluidNodes nodes;
+  std::vector<char> inner, outer;
+  geometry::AlphaMesh mesh;
+};
+
+// Rings of nodes about the z axis, `spacing` apart in r, along the ring and
+// in z (every other ring turned by half a spacing), the inner ring turning
+// at omega (rad/s) about +z, the outer at rest, every node fixed.
+Couette couette(double omega)
+{
+  Couette c;
+  FluidNodes& n = c.nodes;
+  for (int k = 0; k <= layers; ++k)
+    for (int i = 0; i <= cells; ++i) {
+      const double r = inner_radius + i * spacing;
+      const int around = static_cast<int>(std::lround(2 * pi * r / spacing));
+      for (int j = 0; j < around; ++j) {
+        const double angle = 2 * pi * (j + 0.5 * ((i + k) % 2)) / around;
+        const Eigen::Vector3d x(r * std::cos(angle), r * std::sin(angle), k * spacing);
+        const bool on_inner = i == 0, on_outer = i == cells;
+        const Eigen::Vector3d wall_velocity =
+            on_inner ? Eigen::Vector3d(-omega * x.y(), omega * x.x(), 0) : Eigen::Vector3d::Zero();
+        n.position.push_back(x);
+        n.velocity.push_back(wall_velocity);
+        n.wall.push_back(on_inner || on_outer);
+        n.wall_velocity.push_back(wall_velocity);
+        n.fixed.push_back(1);
+        n.slip_normal.push_back(k == 0        ? Eigen::Vector3d(0, 0, 1)
+                                : k == layers ? Eigen::Vector3d(0, 0, -1)
+                                              : Eigen::Vector3d::Zero());
+        c.inner.push_back(on_inner);
+        c.outer.push_back(on_outer);
+      }
+    }
+  // The inner ring's own tetrahedra span the chords of the inner cylinder:
+  // solid (inside it), dropped.
+  c.mesh = geometry::alpha_mesh(n.position, std::vector<double>(n.size(), spacing), 1.3, geometry::DelaunayThreads::one, c.inner);
+  return c;
+}
+
+struct Torques {
+  double inner = 0, outer = 0;  // N·m about +z, the fluid's on each cylinder
+  double time = 0;              // s, until steady
+};
+
+// Stepped from rest until the inner torque changes by less than 1e-6 of
+// itself over 10 steps of dt.
+Torques steady_torques(Couette& c, const Fluid& fluid, double dt)
+{
+  FractionalStep step;
+  Torques torques;
+  double before = 0;
+  for (int s = 1; s <= 2000; ++s) {
+    step.advance(c.nodes, c.mesh, fluid, Eigen::Vector3d::Zero(), dt);
+    torques.time += dt;
+    if (s % 10) continue;
+    torques.inner = wall_load(c.nodes, c.mesh, fluid, Eigen::Vector3d::Zero(), c.inner, Eigen::Vector3d::Zero()).torque.z();
+    torques.outer = wall_load(c.nodes, c.mesh, fluid, Eigen::Vector3d::Zero(), c.outer, Eigen::Vector3d::Zero()).torque.z();
+    if (std::abs(torques.inner - before) < 1e-6 * std::abs(torques.inner)) return torques;
+    before = torques.inner;
+  }
+  ADD_FAILURE() << "no steady state after 2000 steps";
+  return torques;
+}
+
+TEST(TaylorCouette, NewtonianTorqueAndProfileFollowTheClosedForm)
+{
+  // μ = 1 Pa·s, ρ = 1000 kg/m³, Ω = 2 rad/s: Re = Ω·R1·d/ν = 0.4 (Taylor
+  // vortices start near 68 for R1/R2 = 0.5, and later for 2/3).
+  const double mu = 1.0, omega = 2.0;
+  const Fluid fluid = Fluid::newtonian(1000.0, mu);
+  Couette c = couette(omega);
+  const Torques t = steady_torques(c, fluid, 0.01);
+  const double r1 = inner_radius, r2 = outer_radius;
+  const double expected = 4 * pi * mu * height * r1 * r1 * r2 * r2 * omega / (r2 * r2 - r1 * r1);
+  std::printf("torque on the inner cylinder %.6g N·m (closed form %.6g: %+.3f%%), on the outer %.6g, steady after %.2f s\n",
+              -t.inner, expected, 100 * (-t.inner / expected - 1), t.outer, t.time);
+  // The 2% (VALIDATION.md §4).
+  EXPECT_NEAR(-t.inner, expected, 0.02 * expected);
+  // Steady: what the inner cylinder puts in, the outer one takes out (the
+  // fluid's angular momentum no longer changes); within 1%, the inertia
+  // the reactions leave out (wall_load.hpp) and the steady test's 1e-6.
+  EXPECT_NEAR(t.outer, -t.inner, 0.01 * expected);
+  // u_θ = A·r + B/r, within 1% of the wall speed Ω·R1 at every node.
+  const double a = -omega * r1 * r1 / (r2 * r2 - r1 * r1), b = omega * r1 * r1 * r2 * r2 / (r2 * r2 - r1 * r1);
+  double worst = 0;
+  for (std::size_t i = 0; i < c.nodes.size(); ++i) {
+    const Eigen::Vector3d& x = c.nodes.position[i];
+    const double r = std::hypot(x.x(), x.y());
+    const Eigen::Vector3d along(-x.y() / r, x.x() / r, 0);
+    worst = std::max(worst, std::abs(c.nodes.velocity[i].dot(along) - (a * r + b / r)));
+  }
+  EXPECT_LT(worst, 0.01 * omega * r1);
+}
+
+// The Couette flow of a generalised-Newtonian fluid, by 1D quadrature
+// (VALIDATION.md §6's construction, in cylinders): the torque T gives the
+// shear stress τ(r) = T/(2π·r²·L), each r's shear rate γ̇ solves
+// μ(γ̇)·γ̇ = τ, and the inner cylinder's speed is Ω = ∫ γ̇/r dr from R1 to
+// R2. T found by bisection on Ω(T) = Ω1. The Cross law's stress rises
+// with γ̇ only up to a peak for n > 1 (up to λγ̇ ≈ 2.3 with the slurry's
+// n = 1.331): the test stays below it, where γ̇(τ) is one-valued.
+double couette_torque(const Fluid& fluid, double omega, double peak_rate)
+{
+  auto stress = [&](double rate) { return fluid.viscosity_at(rate) * rate; };
+  auto rate_at = [&](double tau) {
+    double lo = 0, hi = peak_rate;
+    for (int i = 0; i < 60; ++i) (stress(0.5 * (lo + hi)) < tau ? lo : hi) = 0.5 * (lo + hi);  // to 2^-60 of the peak rate
+    return 0.5 * (lo + hi);
+  };
+  auto speed = [&](double torque) {  // Simpson's rule on 2000 intervals
+    const int m = 2000;
+    const double dr = (outer_radius - inner_radius) / m;
+    double sum = 0;
+    for (int q = 0; q <= m; ++q) {
+      const double r = inner_radius + q * dr;
+      const double w = q == 0 || q == m ? 1 : q % 2 ? 4 : 2;
+      sum += w * rate_at(torque / (2 * pi * r * r * height)) / r;
+    }
+    return sum * dr / 3;
+  };
+  double lo = 0, hi = 2 * pi * inner_radius * inner_radius * height * stress(peak_rate);
+  EXPECT_GT(speed(hi), omega) << "the speed needs shear rates beyond the stress peak";
+  for (int i = 0; i < 60; ++i) (speed(0.5 * (lo + hi)) < omega ? lo : hi) = 0.5 * (lo + hi);
+  return 0.5 * (lo + hi);
+}
+
+TEST(TaylorCouette, CrossSlurryTorqueFollowsTheOneDimensionalSolution)
+{
+  // The slurry (PARAMETERS.md Table 1), Ω = 0.4 rad/s: shear rates up to
+  // 1.8 s⁻¹, where the viscosity falls to half of μ0 (0.72 Pa·s at the inner
+  // wall) and the stress is still below its peak (λγ̇ < 2.3; at 0.6 rad/s the
+  // 1D solution would need shear rates beyond it). Bound: the 2%.
+  const Fluid slurry = Fluid::cross(1480.0, 1.498, 0.006, 0.579, 1.331);
+  const double omega = 0.4;
+  const double peak_rate = std::pow(1 / (slurry.rate_index - 1), 1 / slurry.rate_index) / slurry.time_constant;
+  const double expected = couette_torque(slurry, omega, peak_rate);
+  // The same fluid taken as Newtonian at μ0 would need this torque:
+  const double r1 = inner_radius, r2 = outer_radius;
+  const double newtonian = 4 * pi * slurry.viscosity * height * r1 * r1 * r2 * r2 * omega / (r2 * r2 - r1 * r1);
+  ASSERT_LT(expected, 0.7 * newtonian);  // the premise: the thinning matters
+  Couette c = couette(omega);
+  const Torques t = steady_torques(c, slurry, 0.01);
+  const ElementRates rates = element_rates(c.nodes, c.mesh, slurry);
+  std::printf(
+      "torque on the inner cylinder %.6g N·m (1D solution %.6g: %+.3f%%; Newtonian at mu0 %.6g), steady after %.2f s; "
+      "shear rates up to %.3g 1/s, viscosities %.3g to %.3g Pa·s\n",
+      -t.inner, expected, 100 * (-t.inner / expected - 1), newtonian, t.time,
+      *std::max_element(rates.shear_rate.begin(), rates.shear_rate.end()),
+      *std::min_element(rates.viscosity.begin(), rates.viscosity.end()),
+      *std::max_element(rates.viscosity.begin(), rates.viscosity.end()));
+  EXPECT_NEAR(-t.inner, expected, 0.02 * expected);
+  EXPECT_NEAR(t.outer, -t.inner, 0.01 * expected);
+}
+
+}  // namespace
+}  // namespace millsim::pfem
