@@ -15,6 +15,7 @@ add_library(millsim_solver STATIC
   pfem/fluid_domain.cpp
   pfem/fractional_step.cpp
   pfem/laplace_system.cpp
+  pfem/revolved_chamber.cpp
   pfem/wall_load.cpp
   errors.cpp
   io/atomic_file.cpp

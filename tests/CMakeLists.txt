@@ -25,6 +25,7 @@ millsim_test(solver_unit_tests unit
   solver/atomic_file_test.cpp
   solver/insertion_test.cpp
   solver/results_writer_test.cpp
+  solver/revolved_chamber_test.cpp
   solver/scene_reference_test.cpp
   solver/scene_validation_test.cpp)
 millsim_test(cli_tests unit app/cli_test.cpp app/run_directory_test.cpp)

@@ -7,6 +7,7 @@
 // cylinder comes from the consistent wall reaction (solver/pfem/wall_load).
 
 #include "solver/pfem/fractional_step.hpp"
+#include "solver/pfem/revolved_chamber.hpp"
 #include "solver/pfem/wall_load.hpp"
 
 #include <gtest/gtest.h>
@@ -25,43 +26,27 @@ constexpr int layers = 2;  // of nodes spacing apart in z, between the slip plan
 constexpr double height = layers * spacing;
 
 struct Couette {
-  FluidNodes nodes;
-  std::vector<char> inner, outer;
+  ChamberFluid fluid;
   geometry::AlphaMesh mesh;
 };
 
-// Rings of nodes about the z axis, `spacing` apart in r, along the ring and
-// in z (every other ring turned by half a spacing), the inner ring turning
-// at omega (rad/s) about +z, the outer at rest, every node fixed.
+// The annulus as a revolved chamber without discs (solver/pfem/revolved_chamber):
+// rings `spacing` apart, the inner cylinder (the shaft) turning at omega
+// (rad/s) about +z, the outer (the casing) at rest, every node fixed.
 Couette couette(double omega)
 {
-  Couette c;
-  FluidNodes& n = c.nodes;
-  for (int k = 0; k <= layers; ++k)
-    for (int i = 0; i <= cells; ++i) {
-      const double r = inner_radius + i * spacing;
-      const int around = static_cast<int>(std::lround(2 * pi * r / spacing));
-      for (int j = 0; j < around; ++j) {
-        const double angle = 2 * pi * (j + 0.5 * ((i + k) % 2)) / around;
-        const Eigen::Vector3d x(r * std::cos(angle), r * std::sin(angle), k * spacing);
-        const bool on_inner = i == 0, on_outer = i == cells;
-        const Eigen::Vector3d wall_velocity =
-            on_inner ? Eigen::Vector3d(-omega * x.y(), omega * x.x(), 0) : Eigen::Vector3d::Zero();
-        n.position.push_back(x);
-        n.velocity.push_back(wall_velocity);
-        n.wall.push_back(on_inner || on_outer);
-        n.wall_velocity.push_back(wall_velocity);
-        n.fixed.push_back(1);
-        n.slip_normal.push_back(k == 0        ? Eigen::Vector3d(0, 0, 1)
-                                : k == layers ? Eigen::Vector3d(0, 0, -1)
-                                              : Eigen::Vector3d::Zero());
-        c.inner.push_back(on_inner);
-        c.outer.push_back(on_outer);
-      }
-    }
+  RevolvedChamber annulus;
+  annulus.casing_radius = outer_radius;
+  annulus.shaft_radius = inner_radius;
+  annulus.height = height;
+  annulus.slip_ends = true;
+  Couette c{chamber_fluid(annulus, spacing), {}};
+  set_agitator_speed(c.fluid, omega);
   // The inner ring's own tetrahedra span the chords of the inner cylinder:
   // solid (inside it), dropped.
-  c.mesh = geometry::alpha_mesh(n.position, std::vector<double>(n.size(), spacing), 1.3, geometry::DelaunayThreads::one, c.inner);
+  const FluidNodes& n = c.fluid.nodes;
+  c.mesh = geometry::alpha_mesh(n.position, std::vector<double>(n.size(), spacing), 1.3, geometry::DelaunayThreads::one,
+                                c.fluid.agitator);
   return c;
 }
 
@@ -78,11 +63,13 @@ Torques steady_torques(Couette& c, const Fluid& fluid, double dt)
   Torques torques;
   double before = 0;
   for (int s = 1; s <= 2000; ++s) {
-    step.advance(c.nodes, c.mesh, fluid, Eigen::Vector3d::Zero(), dt);
+    step.advance(c.fluid.nodes, c.mesh, fluid, Eigen::Vector3d::Zero(), dt);
     torques.time += dt;
     if (s % 10) continue;
-    torques.inner = wall_load(c.nodes, c.mesh, fluid, Eigen::Vector3d::Zero(), c.inner, Eigen::Vector3d::Zero()).torque.z();
-    torques.outer = wall_load(c.nodes, c.mesh, fluid, Eigen::Vector3d::Zero(), c.outer, Eigen::Vector3d::Zero()).torque.z();
+    torques.inner =
+        wall_load(c.fluid.nodes, c.mesh, fluid, Eigen::Vector3d::Zero(), c.fluid.agitator, Eigen::Vector3d::Zero()).torque.z();
+    torques.outer =
+        wall_load(c.fluid.nodes, c.mesh, fluid, Eigen::Vector3d::Zero(), c.fluid.casing, Eigen::Vector3d::Zero()).torque.z();
     if (std::abs(torques.inner - before) < 1e-6 * std::abs(torques.inner)) return torques;
     before = torques.inner;
   }
@@ -111,11 +98,12 @@ TEST(TaylorCouette, NewtonianTorqueAndProfileFollowTheClosedForm)
   // u_θ = A·r + B/r, within 1% of the wall speed Ω·R1 at every node.
   const double a = -omega * r1 * r1 / (r2 * r2 - r1 * r1), b = omega * r1 * r1 * r2 * r2 / (r2 * r2 - r1 * r1);
   double worst = 0;
-  for (std::size_t i = 0; i < c.nodes.size(); ++i) {
-    const Eigen::Vector3d& x = c.nodes.position[i];
+  const FluidNodes& n = c.fluid.nodes;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const Eigen::Vector3d& x = n.position[i];
     const double r = std::hypot(x.x(), x.y());
     const Eigen::Vector3d along(-x.y() / r, x.x() / r, 0);
-    worst = std::max(worst, std::abs(c.nodes.velocity[i].dot(along) - (a * r + b / r)));
+    worst = std::max(worst, std::abs(n.velocity[i].dot(along) - (a * r + b / r)));
   }
   EXPECT_LT(worst, 0.01 * omega * r1);
 }
@@ -168,7 +156,7 @@ TEST(TaylorCouette, CrossSlurryTorqueFollowsTheOneDimensionalSolution)
   ASSERT_LT(expected, 0.7 * newtonian);  // the premise: the thinning matters
   Couette c = couette(omega);
   const Torques t = steady_torques(c, slurry, 0.01);
-  const ElementRates rates = element_rates(c.nodes, c.mesh, slurry);
+  const ElementRates rates = element_rates(c.fluid.nodes, c.mesh, slurry);
   std::printf(
       "torque on the inner cylinder %.6g N·m (1D solution %.6g: %+.3f%%; Newtonian at mu0 %.6g), steady after %.2f s; "
       "shear rates up to %.3g 1/s, viscosities %.3g to %.3g Pa·s\n",

@@ -1,0 +1,126 @@
+#include "revolved_chamber.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace millsim::pfem {
+
+namespace {
+
+const double pi = std::acos(-1.0);
+
+// From a to b in steps of about `spacing` (at least one), b included, a
+// only when the list is empty (it ends at a otherwise).
+void add_levels(std::vector<double>& levels, double a, double b, double spacing)
+{
+  const int steps = std::max(1, static_cast<int>(std::lround((b - a) / spacing)));
+  for (int i = levels.empty() ? 0 : 1; i <= steps; ++i) levels.push_back(a + (b - a) * i / steps);
+}
+
+// Levels through every feature (sorted, distinct) and about `spacing` apart between them.
+std::vector<double> levels_through(std::vector<double> features, double spacing)
+{
+  std::sort(features.begin(), features.end());
+  features.erase(std::unique(features.begin(), features.end()), features.end());
+  std::vector<double> levels;
+  for (std::size_t f = 0; f + 1 < features.size(); ++f) add_levels(levels, features[f], features[f + 1], spacing);
+  return levels;
+}
+
+void check(bool ok, const std::string& what)
+{
+  if (!ok) throw std::invalid_argument("revolved chamber: " + what);
+}
+
+}  // namespace
+
+ChamberFluid chamber_fluid(const RevolvedChamber& c, double spacing)
+{
+  check(spacing > 0, "the node spacing must be positive, not " + std::to_string(spacing) + " m");
+  check(c.casing_radius > c.shaft_radius && c.shaft_radius > 0, "the shaft radius must lie between 0 and the casing radius");
+  check(c.height > 0, "the height must be positive");
+  std::vector<double> radial{c.shaft_radius, c.casing_radius}, axial{0.0, c.height};
+  for (std::size_t d = 0; d < c.discs.size(); ++d) {
+    const RevolvedDisc& disc = c.discs[d];
+    const std::string name = "disc " + std::to_string(d + 1);
+    check(disc.radius > c.shaft_radius && disc.radius < c.casing_radius,
+          name + "'s radius must lie between the shaft's and the casing's");
+    check(disc.bottom > 0 && disc.top > disc.bottom && disc.top < c.height,
+          name + " must lie between the floor and the lid, bottom below top");
+    check(d == 0 || disc.bottom > c.discs[d - 1].top, name + " must lie above disc " + std::to_string(d));
+    radial.push_back(disc.radius);
+    axial.push_back(disc.bottom);
+    axial.push_back(disc.top);
+  }
+  const double eps = 1e-9 * c.casing_radius;
+  ChamberFluid fluid;
+  fluid.spacing = spacing;
+  FluidNodes& n = fluid.nodes;
+  const std::vector<double> rs = levels_through(radial, spacing), zs = levels_through(axial, spacing);
+  for (std::size_t k = 0; k < zs.size(); ++k)
+    for (std::size_t i = 0; i < rs.size(); ++i) {
+      const double r = rs[i], z = zs[k];
+      bool inside = false, on_disc = false;
+      for (const RevolvedDisc& disc : c.discs) {
+        inside = inside || (r < disc.radius - eps && z > disc.bottom + eps && z < disc.top - eps);
+        on_disc = on_disc || (r <= disc.radius + eps && z >= disc.bottom - eps && z <= disc.top + eps);
+      }
+      if (inside) continue;
+      const bool on_end = z <= eps || z >= c.height - eps;
+      const bool agitator = on_disc || r <= c.shaft_radius + eps;  // a node where the shaft meets the floor turns with the shaft
+      const bool static_wall = !agitator && (r >= c.casing_radius - eps || (on_end && !c.slip_ends));
+      const Eigen::Vector3d slip = c.slip_ends && on_end ? Eigen::Vector3d(0, 0, z <= eps ? 1 : -1) : Eigen::Vector3d::Zero();
+      const int around = std::max(3, static_cast<int>(std::lround(2 * pi * r / spacing)));
+      for (int j = 0; j < around; ++j) {
+        const double angle = 2 * pi * (j + 0.5 * static_cast<double>((i + k) % 2)) / around;
+        const Eigen::Vector3d x(r * std::cos(angle), r * std::sin(angle), z);
+        const bool inlet = static_wall && z <= eps && std::hypot(x.x() - c.patch_centre, x.y()) < c.inlet_radius;
+        const bool outlet = static_wall && z >= c.height - eps && std::hypot(x.x() + c.patch_centre, x.y()) < c.outlet_radius;
+        n.position.push_back(x);
+        n.velocity.push_back(Eigen::Vector3d::Zero());
+        n.wall.push_back(agitator || (static_wall && !outlet));
+        n.wall_velocity.push_back(Eigen::Vector3d::Zero());
+        n.fixed.push_back(1);
+        n.slip_normal.push_back(slip);
+        n.outflow.push_back(outlet);
+        fluid.agitator.push_back(agitator);
+        fluid.casing.push_back(static_wall && !inlet && !outlet);
+        fluid.inlet.push_back(inlet);
+      }
+    }
+  return fluid;
+}
+
+void set_agitator_speed(ChamberFluid& fluid, double omega)
+{
+  FluidNodes& n = fluid.nodes;
+  for (std::size_t a = 0; a < n.size(); ++a) {
+    if (!fluid.agitator[a]) continue;
+    n.wall_velocity[a] = Eigen::Vector3d(-omega * n.position[a].y(), omega * n.position[a].x(), 0);
+    n.velocity[a] = n.wall_velocity[a];
+  }
+}
+
+double set_inflow(ChamberFluid& fluid, const geometry::AlphaMesh& mesh, double rate)
+{
+  FluidNodes& n = fluid.nodes;
+  double flux_per_speed = 0;  // m², into the fluid at U = 1 (P1: each face's mean of its nodes' u·n)
+  for (const auto& f : mesh.boundary_faces) {
+    int inlet_nodes = 0;
+    for (int a : f) inlet_nodes += fluid.inlet[static_cast<std::size_t>(a)];
+    if (inlet_nodes == 0) continue;
+    const Eigen::Vector3d& x0 = n.position[static_cast<std::size_t>(f[0])];
+    const Eigen::Vector3d outward_area =
+        0.5 * (n.position[static_cast<std::size_t>(f[1])] - x0).cross(n.position[static_cast<std::size_t>(f[2])] - x0);
+    flux_per_speed -= outward_area.z() * inlet_nodes / 3.0;
+  }
+  if (!(flux_per_speed > 0)) throw std::invalid_argument("revolved chamber: the mesh has no inlet face");
+  const double speed = rate / flux_per_speed;
+  for (std::size_t a = 0; a < n.size(); ++a)
+    if (fluid.inlet[a]) n.velocity[a] = n.wall_velocity[a] = Eigen::Vector3d(0, 0, speed);
+  return speed;
+}
+
+}  // namespace millsim::pfem

@@ -1,0 +1,113 @@
+// The fluid nodes of a revolved chamber (solver/pfem/revolved_chamber): the
+// simplified HIG5's dimensions (geometry/hig5_mill), two discs.
+
+#include "solver/pfem/revolved_chamber.hpp"
+#include "geometry/alpha_mesh.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+namespace millsim::pfem {
+namespace {
+
+const double pi = std::acos(-1.0);
+
+RevolvedChamber two_disc_chamber()
+{
+  RevolvedChamber c;
+  c.casing_radius = 0.075;
+  c.shaft_radius = 0.02;
+  c.height = 0.098;
+  c.discs = {{0.02, 0.03, 0.06}, {0.059, 0.069, 0.06}};
+  c.patch_centre = 0.0475;
+  c.inlet_radius = c.outlet_radius = 0.01;
+  return c;
+}
+
+TEST(RevolvedChamber, NodesLieInTheFluidAndOnTheirWalls)
+{
+  const RevolvedChamber c = two_disc_chamber();
+  const ChamberFluid f = chamber_fluid(c, 0.005);
+  const double eps = 1e-12;
+  std::size_t agitator = 0, casing = 0, inlet = 0, outlet = 0;
+  for (std::size_t a = 0; a < f.nodes.size(); ++a) {
+    const Eigen::Vector3d& x = f.nodes.position[a];
+    const double r = std::hypot(x.x(), x.y()), z = x.z();
+    ASSERT_TRUE(r >= c.shaft_radius - eps && r <= c.casing_radius + eps && z >= -eps && z <= c.height + eps) << a;
+    bool on_disc = false;
+    for (const RevolvedDisc& d : c.discs) {
+      EXPECT_FALSE(r < d.radius - eps && z > d.bottom + eps && z < d.top - eps) << "node " << a << " inside a disc";
+      on_disc = on_disc || (r <= d.radius + eps && z >= d.bottom - eps && z <= d.top + eps);
+    }
+    EXPECT_EQ(f.agitator[a] != 0, on_disc || r <= c.shaft_radius + eps) << a;
+    const bool on_casing = !f.agitator[a] && (r >= c.casing_radius - eps || z <= eps || z >= c.height - eps);
+    EXPECT_EQ(f.casing[a] || f.inlet[a] || f.nodes.outflow[a], on_casing) << a;
+    if (f.inlet[a]) EXPECT_LT(std::hypot(x.x() - c.patch_centre, x.y()), c.inlet_radius) << a;
+    if (f.nodes.outflow[a]) EXPECT_LT(std::hypot(x.x() + c.patch_centre, x.y()), c.outlet_radius) << a;
+    EXPECT_EQ(f.nodes.wall[a] != 0, f.agitator[a] || f.casing[a] || f.inlet[a]) << a;  // outlet nodes are open
+    EXPECT_TRUE(f.nodes.fixed[a]);
+    agitator += f.agitator[a];
+    casing += f.casing[a];
+    inlet += f.inlet[a];
+    outlet += f.nodes.outflow[a];
+  }
+  EXPECT_GT(agitator, 0u);
+  EXPECT_GT(casing, 0u);
+  EXPECT_GT(inlet, 2u);
+  EXPECT_GT(outlet, 2u);
+}
+
+TEST(RevolvedChamber, MeshFillsTheChamberAndTheInflowIsTheRate)
+{
+  // The fluid's volume: the annulus minus the discs. Bound 1%: each ring is
+  // an inscribed polygon whose area falls short of its circle's by about
+  // (2π/m)²/6 (m nodes around: 1.1% for the shaft's 25, 0.07% for the
+  // casing's 94, which nearly cancel), plus the corners between the shaft
+  // and the discs' faces, whose tetrahedra touch only agitator nodes and
+  // are dropped with the discs' insides.
+  const RevolvedChamber c = two_disc_chamber();
+  ChamberFluid f = chamber_fluid(c, 0.005);
+  const geometry::AlphaMesh mesh = geometry::alpha_mesh(f.nodes.position, std::vector<double>(f.nodes.size(), 0.005), 1.3,
+                                                        geometry::DelaunayThreads::one, f.agitator);
+  double expected = pi * (c.casing_radius * c.casing_radius - c.shaft_radius * c.shaft_radius) * c.height;
+  for (const RevolvedDisc& d : c.discs)
+    expected -= pi * (d.radius * d.radius - c.shaft_radius * c.shaft_radius) * (d.top - d.bottom);
+  const double volume = mesh.volume(f.nodes.position);
+  std::printf("%zu nodes, %zu tetrahedra, volume %.6g m³ against %.6g m³ (%+.3f%%)\n", f.nodes.size(), mesh.tetrahedra.size(),
+              volume, expected, 100 * (volume / expected - 1));
+  EXPECT_NEAR(volume, expected, 0.01 * expected);
+
+  // Inflow: the P1 flux in through the boundary (every face's mean u·n,
+  // only the inlet's nodes moving) is the rate, to round-off.
+  const double rate = 0.24 / 3600;
+  const double speed = set_inflow(f, mesh, rate);
+  EXPECT_GT(speed, rate / (pi * c.inlet_radius * c.inlet_radius));  // the nodes' faces cover less than the circle
+  double in = 0;
+  for (const auto& face : mesh.boundary_faces) {
+    const Eigen::Vector3d &x0 = f.nodes.position[face[0]], &x1 = f.nodes.position[face[1]], &x2 = f.nodes.position[face[2]];
+    const Eigen::Vector3d outward_area = 0.5 * (x1 - x0).cross(x2 - x0);
+    in -= outward_area.dot(f.nodes.velocity[face[0]] + f.nodes.velocity[face[1]] + f.nodes.velocity[face[2]]) / 3;
+  }
+  EXPECT_NEAR(in, rate, 1e-12 * rate);
+}
+
+TEST(RevolvedChamber, PartsThatDoNotFitAreRefusedByName)
+{
+  RevolvedChamber c = two_disc_chamber();
+  c.discs[1].radius = 0.08;
+  try {
+    chamber_fluid(c, 0.005);
+    FAIL() << "a disc wider than the casing was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("disc 2"), std::string::npos) << e.what();
+  }
+  c = two_disc_chamber();
+  c.discs[1].bottom = 0.025;
+  EXPECT_THROW(chamber_fluid(c, 0.005), std::invalid_argument);  // overlaps disc 1
+  EXPECT_THROW(chamber_fluid(two_disc_chamber(), 0.0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace millsim::pfem
