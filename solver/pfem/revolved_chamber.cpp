@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <stdexcept>
 #include <string>
 
@@ -59,6 +60,8 @@ ChamberFluid chamber_fluid(const RevolvedChamber& c, double spacing)
   fluid.spacing = spacing;
   FluidNodes& n = fluid.nodes;
   const std::vector<double> rs = levels_through(radial, spacing), zs = levels_through(axial, spacing);
+  std::mt19937_64 random(1);  // fixed seed: the same nodes every time
+  std::uniform_real_distribution<double> jitter(-0.2, 0.2);
   for (std::size_t k = 0; k < zs.size(); ++k)
     for (std::size_t i = 0; i < rs.size(); ++i) {
       const double r = rs[i], z = zs[k];
@@ -73,9 +76,15 @@ ChamberFluid chamber_fluid(const RevolvedChamber& c, double spacing)
       const bool static_wall = !agitator && (r >= c.casing_radius - eps || (on_end && !c.slip_ends));
       const Eigen::Vector3d slip = c.slip_ends && on_end ? Eigen::Vector3d(0, 0, z <= eps ? 1 : -1) : Eigen::Vector3d::Zero();
       const int around = std::max(3, static_cast<int>(std::lround(2 * pi * r / spacing)));
+      const bool on_wall_level = agitator || static_wall || on_end;
       for (int j = 0; j < around; ++j) {
-        const double angle = 2 * pi * (j + 0.5 * static_cast<double>((i + k) % 2)) / around;
-        const Eigen::Vector3d x(r * std::cos(angle), r * std::sin(angle), z);
+        // Jittered by up to a fifth of the spacing, along the ring always and
+        // across it off the walls: on the regular rings Delaunay made
+        // slivers of nearly cospherical nodes, and the pressure solve took
+        // 514 multigrid iterations instead of tens.
+        const double angle = 2 * pi * (j + 0.5 * static_cast<double>((i + k) % 2) + jitter(random) * spacing / (2 * pi * r) * around) / around;
+        const double dr = on_wall_level ? 0.0 : jitter(random) * spacing, dz = on_wall_level ? 0.0 : jitter(random) * spacing;
+        const Eigen::Vector3d x((r + dr) * std::cos(angle), (r + dr) * std::sin(angle), z + dz);
         const bool inlet = static_wall && z <= eps && std::hypot(x.x() - c.patch_centre, x.y()) < c.inlet_radius;
         const bool outlet = static_wall && z >= c.height - eps && std::hypot(x.x() + c.patch_centre, x.y()) < c.outlet_radius;
         n.position.push_back(x);

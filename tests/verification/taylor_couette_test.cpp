@@ -143,9 +143,10 @@ double couette_torque(const Fluid& fluid, double omega, double peak_rate)
 TEST(TaylorCouette, CrossSlurryTorqueFollowsTheOneDimensionalSolution)
 {
   // The slurry (PARAMETERS.md Table 1), Ω = 0.4 rad/s: shear rates up to
-  // 1.8 s⁻¹, where the viscosity falls to half of μ0 (0.72 Pa·s at the inner
-  // wall) and the stress is still below its peak (λγ̇ < 2.3; at 0.6 rad/s the
-  // 1D solution would need shear rates beyond it). Bound: the 2%.
+  // 2.5 s⁻¹ in the elements next to the inner wall, where the viscosity
+  // falls to 0.58 Pa·s (μ0 = 1.498), and the stress is still below its peak
+  // (λγ̇ < 2.3; at 0.6 rad/s the 1D solution would need shear rates beyond
+  // it). Bound: the 2%.
   const Fluid slurry = Fluid::cross(1480.0, 1.498, 0.006, 0.579, 1.331);
   const double omega = 0.4;
   const double peak_rate = std::pow(1 / (slurry.rate_index - 1), 1 / slurry.rate_index) / slurry.time_constant;
