@@ -251,6 +251,16 @@ Matrix multiply(const Matrix& left, const Matrix& right)
 
 void AlgebraicMultigrid::build(const Matrix& a)
 {
+  try {
+    build_levels(a);
+  } catch (...) {
+    levels_.clear();  // no half-built hierarchy: built() is false
+    throw;
+  }
+}
+
+void AlgebraicMultigrid::build_levels(const Matrix& a)
+{
   if (a.rows() != a.cols() || a.rows() == 0)
     throw std::invalid_argument("AlgebraicMultigrid: a square, non-empty matrix expected, got " + std::to_string(a.rows()) +
                                 " × " + std::to_string(a.cols()));

@@ -33,7 +33,10 @@ public:
   // products on every OpenMP thread).
   using Matrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
 
-  // The hierarchy of a (symmetric positive definite).
+  // The hierarchy of a (symmetric positive definite). Throws
+  // std::invalid_argument for a matrix that is not square or has a diagonal
+  // entry that is not positive, std::runtime_error when the coarsest level
+  // is not positive definite; then nothing is built.
   void build(const Matrix& a);
   bool built() const { return !levels_.empty(); }
 
@@ -64,6 +67,7 @@ private:
     Matrix prolongation, restriction;    // to this level from the next coarser one, and back (Pᵀ)
     mutable Eigen::VectorXd b, x, r, d;  // the cycle's right-hand side, iterate, residual and step
   };
+  void build_levels(const Matrix& a);
   void cycle(std::size_t level) const;  // x ≈ A⁻¹·b on that level, from its b
   // Chebyshev smoothing of x on that level, from x = 0 or from its x; leaves r = b − A·x.
   void smooth(const Level& level, bool from_zero) const;

@@ -206,26 +206,34 @@ void LaplaceSystem::assemble(const std::vector<Eigen::Vector3d>& nodes, const st
     ready_ = true;
   };
 
-  if (solver_ != LinearSolver::cholesky) {
+  if (solver_ == LinearSolver::cholesky) {
+    factorise_cholesky(same_structure);
+  } else {
     start = std::chrono::steady_clock::now();
     sparse_->symmetric = k.selfadjointView<Eigen::Upper>();
-    if (solver_ == LinearSolver::multigrid) {
+    bool preconditioned = true;
+    if (solver_ == LinearSolver::conjugate_gradients) {
+      sparse_->cg.compute(sparse_->symmetric);  // the Jacobi preconditioner
+    } else if (!same_structure || !sparse_->multigrid.built() || multigrid_stale_) {
       // The hierarchy of the last build serves while the structure stands
       // (the nodes have only moved) and the iterations have not grown by
       // half: a preconditioner need only be symmetric positive definite and
       // close to A⁻¹, and its set-up costs about as much as a solve.
-      if (!same_structure || !sparse_->multigrid.built() || multigrid_stale_) {
+      try {
         sparse_->multigrid.build(sparse_->symmetric);
         ++multigrid_builds_;
-        multigrid_baseline_ = 0;
-        multigrid_stale_ = false;
+      } catch (const std::exception&) {  // e.g. a coarsest level that round-off left not positive definite
+        preconditioned = false;
       }
-    } else
-      sparse_->cg.compute(sparse_->symmetric);  // the Jacobi preconditioner
+      multigrid_baseline_ = 0;
+      multigrid_stale_ = false;
+    }
     timings_.factorise_s = seconds_since(start);
     cholesky_current_ = false;
-  } else {
-    factorise_cholesky(same_structure);
+    if (!preconditioned) {  // solve this matrix directly, as after a stalled iteration
+      factorise_cholesky(same_structure);
+      ++timings_.fallbacks;
+    }
   }
   remember();
 }

@@ -137,5 +137,19 @@ TEST(AlgebraicMultigrid, IterationsBarelyGrowWithTheGridUnlikeJacobis)
   EXPECT_LT(5 * multigrid[1], jacobi[1]) << multigrid[1] << " against " << jacobi[1];
 }
 
+TEST(AlgebraicMultigrid, AMatrixItCannotTakeLeavesNothingBuilt)
+{
+  // A zero on the diagonal (no positive definite matrix has one): refused,
+  // and no half-built hierarchy is left to precondition with
+  // (LaplaceSystem then solves the matrix by CHOLMOD).
+  AlgebraicMultigrid multigrid;
+  multigrid.build(lattice_laplacian(7));
+  ASSERT_TRUE(multigrid.built());
+  Matrix broken = lattice_laplacian(7);
+  broken.coeffRef(100, 100) = 0;
+  EXPECT_THROW(multigrid.build(broken), std::invalid_argument);
+  EXPECT_FALSE(multigrid.built());
+}
+
 }  // namespace
 }  // namespace millsim::pfem
