@@ -38,12 +38,6 @@ Eigen::Matrix3d velocity_gradient_of(const FluidNodes& nodes, const std::array<i
 // h_e = (6√2·V)^⅓, the edge of the regular tetrahedron of volume V.
 double element_size(double volume) { return std::cbrt(6 * std::sqrt(2.0) * volume); }
 
-// γ̇ = √(2·D:D), D = (G + Gᵀ)/2 (paper Eq. 13's shear rate).
-double shear_rate_of(const Eigen::Matrix3d& velocity_gradient)
-{
-  return std::sqrt(0.5 * (velocity_gradient + velocity_gradient.transpose()).squaredNorm());
-}
-
 }  // namespace
 
 ElementRates element_rates(const FluidNodes& nodes, const geometry::AlphaMesh& mesh, const Fluid& fluid)

@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 
 #include <array>
+#include <cmath>
 
 namespace millsim::pfem {
 
@@ -37,6 +38,12 @@ inline Eigen::Matrix3d p1_gradient(const P1Tetrahedron& element, const std::arra
   Eigen::Matrix<double, 4, 3> values;
   for (int b = 0; b < 4; ++b) values.row(b) = u[static_cast<std::size_t>(b)].transpose();
   return values.transpose() * element.gradient;
+}
+
+// γ̇ = √(2·D:D), D = (G + Gᵀ)/2 (paper Eq. 13's shear rate) of a velocity gradient G.
+inline double shear_rate_of(const Eigen::Matrix3d& velocity_gradient)
+{
+  return std::sqrt(0.5 * (velocity_gradient + velocity_gradient.transpose()).squaredNorm());
 }
 
 }  // namespace millsim::pfem

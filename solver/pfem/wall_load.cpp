@@ -13,7 +13,6 @@ WallLoad wall_load(const FluidNodes& nodes, const geometry::AlphaMesh& mesh, con
   if (part.size() != nodes.size())
     throw std::invalid_argument("wall_load: " + std::to_string(part.size()) + " part flags for " + std::to_string(nodes.size()) +
                                 " nodes");
-  const ElementRates rates = element_rates(nodes, mesh, fluid);
   WallLoad load;
   for (std::size_t e = 0; e < mesh.tetrahedra.size(); ++e) {
     const auto& t = mesh.tetrahedra[e];
@@ -30,7 +29,8 @@ WallLoad wall_load(const FluidNodes& nodes, const geometry::AlphaMesh& mesh, con
     }
     const P1Tetrahedron element = p1_tetrahedron(x);
     const Eigen::Matrix3d g = p1_gradient(element, u);
-    const Eigen::Matrix3d stress = -mean_pressure * Eigen::Matrix3d::Identity() + rates.viscosity[e] * (g + g.transpose());
+    const Eigen::Matrix3d stress =
+        -mean_pressure * Eigen::Matrix3d::Identity() + fluid.viscosity_at(shear_rate_of(g)) * (g + g.transpose());
     for (std::size_t a = 0; a < 4; ++a) {
       const auto n = static_cast<std::size_t>(t[a]);
       if (!part[n]) continue;
