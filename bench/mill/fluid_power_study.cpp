@@ -17,11 +17,8 @@
 // standard deviation of the power over the last quarter of the run, and
 // the mean outflow then against the inflow.
 
-#include "geometry/alpha_mesh.hpp"
 #include "geometry/hig5_mill.hpp"
-#include "solver/pfem/fractional_step.hpp"
 #include "solver/pfem/revolved_chamber.hpp"
-#include "solver/pfem/wall_load.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -30,6 +27,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -107,6 +105,7 @@ int main(int argc, char** argv)
     chamber.discs.push_back({bottom, bottom + d.disc_thickness, d.disc_diameter / 2});
   }
 
+  const Eigen::Vector3d gravity(0, 0, -9.81);
   std::ofstream series;
   if (!csv.empty()) {
     series.open(csv);
@@ -114,24 +113,11 @@ int main(int argc, char** argv)
     series << "rpm,time_s,omega_rad_s,torque_Nm,power_W,outflow_m3_s\n";
   }
   for (double rpm : speeds) {
-    pfem::ChamberFluid water = pfem::chamber_fluid(chamber, spacing);
-    pfem::FluidNodes& nodes = water.nodes;
-    const geometry::AlphaMesh mesh = geometry::alpha_mesh(nodes.position, std::vector<double>(nodes.size(), spacing), 1.3,
-                                                          geometry::DelaunayThreads::one, water.agitator);
-    const double inlet_speed = pfem::set_inflow(water, mesh, inflow);
-    // Out through every boundary face with an outlet node (P1: the face's
-    // mean u·n; its wall nodes are at rest), m³/s.
-    auto outflow = [&] {
-      double rate = 0;
-      for (const auto& f : mesh.boundary_faces) {
-        const auto a = static_cast<std::size_t>(f[0]), b = static_cast<std::size_t>(f[1]), c = static_cast<std::size_t>(f[2]);
-        if (!nodes.outflow[a] && !nodes.outflow[b] && !nodes.outflow[c]) continue;
-        const Eigen::Vector3d area = 0.5 * (nodes.position[b] - nodes.position[a]).cross(nodes.position[c] - nodes.position[a]);
-        rate += area.dot(nodes.velocity[a] + nodes.velocity[b] + nodes.velocity[c]) / 3;
-      }
-      return rate;
-    };
-    pfem::FractionalStep step;
+    const pfem::ChamberFluid nodes = pfem::chamber_fluid(chamber, spacing);
+    const std::unique_ptr<pfem::FluidDomain> water = pfem::chamber_domain(chamber, nodes, fluid, inflow);
+    double inlet_speed = 0;  // m/s, the plug's
+    for (std::size_t a = 0; a < nodes.inlet.size(); ++a)
+      if (nodes.inlet[a]) inlet_speed = std::max(inlet_speed, water->nodes().wall_velocity[a].z());
     const double omega_final = rpm * 2 * std::acos(-1.0) / 60;
     auto omega_at = [&](double t) { return omega_final * std::min(1.0, t / ramp); };
     const auto start = std::chrono::steady_clock::now();
@@ -148,12 +134,11 @@ int main(int argc, char** argv)
         const double largest = std::min(1e-3, 0.5 * limit), remaining = end - t;
         const double dt = remaining / std::ceil(remaining / largest);
         t += dt;
-        pfem::set_agitator_speed(water, omega_at(t));
-        const pfem::FluidStepReport report = step.advance(nodes, mesh, fluid, Eigen::Vector3d(0, 0, -9.81), dt);
+        water->set_agitator_speed(omega_at(t));
+        const pfem::FluidStepReport report = water->advance(dt, gravity).step;
         next_limit = report.stable_step();
         ++steps;
-        const double torque =
-            pfem::wall_load(nodes, mesh, fluid, Eigen::Vector3d(0, 0, -9.81), water.agitator, Eigen::Vector3d::Zero()).torque.z();
+        const double torque = water->agitator_torque(gravity);
         const double power = -torque * omega_at(t);
         if (t >= next_report || t >= end - 1e-12) {  // progress on stderr: every 5% of the run
           const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -161,7 +146,7 @@ int main(int argc, char** argv)
                        rpm, t, end, steps, elapsed, elapsed * (end - t) / t, report.solve_s);
           next_report += 0.05 * end;
         }
-        const double out = outflow();
+        const double out = water->outflow_rate();
         if (t >= 0.75 * end) {
           window.push_back(power);
           window_outflow += out;
@@ -180,7 +165,7 @@ int main(int argc, char** argv)
         "%s, %d discs, spacing %.4g m: %g rpm: %zu nodes, %zu tetrahedra, %lld steps, %.1f s wall (%.1f s per simulated second); "
         "fluid power over t >= %.3g s: %.4g W (std %.3g W); inflow %.4g m3/s (inlet speed %.3g m/s), mean outflow then %.4g "
         "m3/s\n",
-        fluid_name.c_str(), discs, spacing, rpm, nodes.size(), mesh.tetrahedra.size(), steps, wall, wall / end, 0.75 * end, mean,
+        fluid_name.c_str(), discs, spacing, rpm, water->nodes().size(), water->mesh().tetrahedra.size(), steps, wall, wall / end, 0.75 * end, mean,
         std::sqrt(square), inflow, inlet_speed, window_outflow / static_cast<double>(window.size()));
     std::fflush(stdout);
   }

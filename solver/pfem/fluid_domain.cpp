@@ -1,5 +1,7 @@
 #include "fluid_domain.hpp"
 
+#include "wall_load.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -53,13 +55,29 @@ std::vector<FluidWallPlane> box_walls(const Eigen::Vector3d& lower, const Eigen:
 }
 
 FluidDomain::FluidDomain(FluidNodes nodes, std::vector<double> spacing, Fluid fluid, FluidDomainSettings settings)
-  : nodes_(std::move(nodes)), spacing_(std::move(spacing)), fluid_(fluid), settings_(std::move(settings)), step_(settings_.pressure_solver)
+  : nodes_(std::move(nodes)),
+    spacing_(std::move(spacing)),
+    fluid_(fluid),
+    settings_(std::move(settings)),
+    step_(settings_.pressure_solver),
+    eulerian_(!nodes_.fixed.empty() && std::all_of(nodes_.fixed.begin(), nodes_.fixed.end(), [](char f) { return f != 0; }))
 {
   if (spacing_.size() != nodes_.size())
     throw std::invalid_argument("FluidDomain: " + std::to_string(nodes_.size()) + " nodes but " + std::to_string(spacing_.size()) + " spacings");
   if (!(settings_.free_surface_distance >= 0))
     throw std::invalid_argument("FluidDomain: free_surface_distance must be at least 0, not " + std::to_string(settings_.free_surface_distance));
   step_.set_free_surface_distance(settings_.free_surface_distance);
+  if (settings_.agitator) {
+    FluidAgitator& agitator = *settings_.agitator;
+    if (agitator.nodes.size() != nodes_.size())
+      throw std::invalid_argument("FluidDomain: " + std::to_string(agitator.nodes.size()) + " agitator flags for " +
+                                  std::to_string(nodes_.size()) + " nodes");
+    if (!eulerian_) throw std::invalid_argument("FluidDomain: an agitator needs every node fixed (Eulerian)");
+    if (nodes_.wall_velocity.size() != nodes_.size()) nodes_.wall_velocity.assign(nodes_.size(), Eigen::Vector3d::Zero());
+    agitator.axis.normalize();
+    for (std::size_t a = 0; a < nodes_.size(); ++a)
+      if (agitator.nodes[a]) nodes_.wall[a] = 1;
+  }
   flag_wall_nodes();
   flag_sections();
   remesh();
@@ -70,7 +88,10 @@ FluidDomain::FluidDomain(FluidNodes nodes, std::vector<double> spacing, Fluid fl
 namespace {
 bool on_section(const Eigen::Vector3d& x, const FluidSection& section, double spacing)
 {
-  return std::abs((x - section.point).dot(section.normal)) <= 1e-6 * spacing;  // as for the walls
+  const Eigen::Vector3d d = x - section.point;
+  const double across = d.dot(section.normal);
+  return std::abs(across) <= 1e-6 * spacing &&  // as for the walls
+         (section.radius <= 0 || (d - across * section.normal).norm() < section.radius);
 }
 }  // namespace
 
@@ -101,7 +122,8 @@ void FluidDomain::set_inflow_velocity()
   // The nodes that take the plug: on the section and not held at rest by a
   // no-slip wall (those had wall = 1 before the section was flagged, and a
   // zero wall velocity). The P1 flux of a unit plug through the section's
-  // faces fixes U.
+  // faces fixes U: every face with a plug node (at a patch's rim the
+  // faces that reach beyond it carry flux too).
   const FluidSection& in = *settings_.inflow;
   std::vector<char> plug(nodes_.size(), 0);
   for (std::size_t a = 0; a < nodes_.size(); ++a) {
@@ -114,14 +136,14 @@ void FluidDomain::set_inflow_velocity()
   double unit_flux = 0;
   for (const auto& f : mesh_.boundary_faces) {
     const auto i = static_cast<std::size_t>(f[0]), j = static_cast<std::size_t>(f[1]), k = static_cast<std::size_t>(f[2]);
-    if (!inflow_nodes_[i] || !inflow_nodes_[j] || !inflow_nodes_[k]) continue;
+    if (!plug[i] && !plug[j] && !plug[k]) continue;
     const Eigen::Vector3d area = 0.5 * (nodes_.position[j] - nodes_.position[i]).cross(nodes_.position[k] - nodes_.position[i]);
     unit_flux += std::abs(area.dot(in.normal)) * (plug[i] + plug[j] + plug[k]) / 3.0;
   }
   if (!(unit_flux > 0)) throw std::invalid_argument("FluidDomain: the inflow section has no boundary face of the fluid");
   const double speed = in.rate / unit_flux;
   for (std::size_t a = 0; a < nodes_.size(); ++a)
-    if (plug[a]) nodes_.wall_velocity[a] = speed * in.normal;
+    if (plug[a]) nodes_.velocity[a] = nodes_.wall_velocity[a] = speed * in.normal;
 }
 
 double FluidDomain::inflow_rate() const
@@ -134,6 +156,25 @@ double FluidDomain::outflow_rate() const
 {
   if (!settings_.outflow) return 0;
   return boundary_flow_rate(nodes_, mesh_, nodes_.outflow);
+}
+
+void FluidDomain::set_agitator_speed(double omega)
+{
+  if (!settings_.agitator) throw std::logic_error("FluidDomain::set_agitator_speed: the domain has no agitator");
+  const FluidAgitator& agitator = *settings_.agitator;
+  const Eigen::Vector3d w = omega * agitator.axis;
+  for (std::size_t a = 0; a < nodes_.size(); ++a) {
+    if (!agitator.nodes[a]) continue;
+    nodes_.wall_velocity[a] = w.cross(nodes_.position[a] - agitator.axis_point);
+    nodes_.velocity[a] = nodes_.wall_velocity[a];
+  }
+}
+
+double FluidDomain::agitator_torque(const Eigen::Vector3d& gravity) const
+{
+  if (!settings_.agitator) throw std::logic_error("FluidDomain::agitator_torque: the domain has no agitator");
+  const FluidAgitator& agitator = *settings_.agitator;
+  return wall_load(nodes_, mesh_, fluid_, gravity, agitator.nodes, agitator.axis_point).torque.dot(agitator.axis);
 }
 
 void FluidDomain::flag_wall_nodes()
@@ -376,6 +417,16 @@ void FluidDomain::refine_stretched_tetrahedra()
 
 void FluidDomain::remesh()
 {
+  const std::vector<char> no_solid;
+  const std::vector<char>& solid = settings_.agitator          ? settings_.agitator->nodes
+                                   : settings_.drop_wall_tetrahedra ? nodes_.wall
+                                                                    : no_solid;
+  if (eulerian_) {  // meshed once, as given: nothing to merge or refine on nodes that stay put
+    mesh_ = geometry::alpha_mesh(nodes_.position, spacing_, settings_.alpha, settings_.threads, solid);
+    meshed_position_ = nodes_.position;
+    ++remeshes_;
+    return;
+  }
   // Refinement first: it only appends nodes, so the present mesh's node
   // indices, which the merge reads, stay valid.
   refine_stretched_tetrahedra();
@@ -386,8 +437,7 @@ void FluidDomain::remesh()
     const std::size_t before = nodes_.size();
     if (pass == 0 || has_close_pair()) merge_close_nodes();
     if (pass > 0 && nodes_.size() == before) break;
-    mesh_ = geometry::alpha_mesh(nodes_.position, spacing_, settings_.alpha, settings_.threads,
-                                 settings_.drop_wall_tetrahedra ? nodes_.wall : std::vector<char>());
+    mesh_ = geometry::alpha_mesh(nodes_.position, spacing_, settings_.alpha, settings_.threads, solid);
   }
   meshed_position_ = nodes_.position;
   meshed_quality_.resize(mesh_.tetrahedra.size());
@@ -432,7 +482,7 @@ FluidDomainReport FluidDomain::advance(double dt, const Eigen::Vector3d& gravity
   // Remeshed after the step, not before the next: the limits reported are
   // then those of the mesh the next step runs on (a close pair about to be
   // merged does not count against the step).
-  if (mesh_is_stale()) {
+  if (!eulerian_ && mesh_is_stale()) {
     const auto start = std::chrono::steady_clock::now();
     const double before = volume();
     remesh();

@@ -22,7 +22,8 @@
 //     Volume, not edge length or circumradius: Delaunay's slivers have long
 //     edges and large circumspheres but no volume.
 // Removing nodes renumbers the others: indices into nodes() hold until
-// the next remesh only.
+// the next remesh only. A domain whose nodes are all fixed (Eulerian) is
+// meshed once and never remeshed: nothing moves, so nothing goes stale.
 //
 // Wall nodes are passed to the alpha shape as solid: a tetrahedron of wall
 // nodes only is dropped (unless drop_wall_tetrahedra is off).
@@ -59,6 +60,21 @@ struct FluidSection {
   Eigen::Vector3d point;   // m
   Eigen::Vector3d normal;  // unit, into the fluid
   double rate = 0;         // m³/s, into the fluid (inflow only)
+  // A circular patch of the plane, the nodes closer than this to `point`
+  // (the mill's inlet and outlet); 0: the whole plane.
+  double radius = 0;  // m
+};
+
+// A rigid part of the walls that turns about an axis (the mill's shaft and
+// discs): its nodes are held at ω·axis × (x − axis_point), ω as
+// set_agitator_speed sets it. Only on fixed (Eulerian) nodes: a wall of
+// revolution maps onto itself as it turns, so the nodes on it stay on it
+// (pfem/revolved_chamber). Tetrahedra of its nodes only are inside it
+// (the discs) and dropped.
+struct FluidAgitator {
+  std::vector<char> nodes;  // per node, 1: on the turning part
+  Eigen::Vector3d axis_point = Eigen::Vector3d::Zero();  // m
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();        // unit
 };
 
 // The six faces of the box [lower, upper] as walls of a fluid inside it.
@@ -94,6 +110,7 @@ struct FluidDomainSettings {
   // continuity equations and with them much of the volume).
   double free_surface_distance = 0;
   std::optional<FluidSection> inflow, outflow;
+  std::optional<FluidAgitator> agitator;
   LinearSolver pressure_solver = LinearSolver::multigrid;
 };
 
@@ -121,6 +138,13 @@ public:
   double inflow_rate() const;
   double outflow_rate() const;
   const geometry::AlphaMesh& mesh() const { return mesh_; }
+  // The agitator's angular velocity (rad/s about its axis) from the next
+  // step on. Throws std::logic_error without an agitator.
+  void set_agitator_speed(double omega);
+  // The fluid's torque on the agitator about its axis (N·m; negative when
+  // the fluid resists a positive ω), from the wall reaction of the last
+  // step (pfem/wall_load).
+  double agitator_torque(const Eigen::Vector3d& gravity) const;
   const Fluid& fluid() const { return fluid_; }
   int remeshes() const { return remeshes_; }
   long long removed_nodes() const { return removed_nodes_; }  // merged away so far
@@ -154,9 +178,10 @@ private:
   FractionalStep step_;
   std::vector<Eigen::Vector3d> meshed_position_;  // where the nodes were when meshed
   std::vector<double> meshed_quality_;            // per tetrahedron, when meshed
-  std::vector<char> original_slips_;
+  std::vector<char> original_slips_;               // slip planes a node was on at the start (with walls only)
   std::vector<char> inflow_nodes_;                // per node, on the inflow section (with one only)
-  double target_volume_ = 0;                       // m³, at the start              // slip planes a node was on at the start (with walls only)
+  double target_volume_ = 0;                       // m³, at the start
+  bool eulerian_;  // every node fixed: meshed once
   int remeshes_ = 0;
   long long removed_nodes_ = 0, added_nodes_ = 0;
 };

@@ -491,7 +491,9 @@ double boundary_flow_rate(const FluidNodes& nodes, const geometry::AlphaMesh& me
     throw std::invalid_argument("boundary_flow_rate: " + std::to_string(flagged.size()) + " flags for " + std::to_string(nodes.size()) + " nodes");
   double rate = 0;
   for (const auto& f : mesh.boundary_faces) {
-    if (!flagged[node(f[0])] || !flagged[node(f[1])] || !flagged[node(f[2])]) continue;
+    // Every face with a flagged node: at a patch's rim the faces that
+    // reach beyond it carry flux too (their other nodes are walls).
+    if (!flagged[node(f[0])] && !flagged[node(f[1])] && !flagged[node(f[2])]) continue;
     const Eigen::Vector3d& x0 = nodes.position[node(f[0])];
     const Eigen::Vector3d area = 0.5 * (nodes.position[node(f[1])] - x0).cross(nodes.position[node(f[2])] - x0);  // outward (AlphaMesh)
     const Eigen::Vector3d mean_velocity = (nodes.velocity[node(f[0])] + nodes.velocity[node(f[1])] + nodes.velocity[node(f[2])]) / 3;

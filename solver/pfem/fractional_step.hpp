@@ -177,9 +177,10 @@ struct ElementRates {
 };
 ElementRates element_rates(const FluidNodes& nodes, const geometry::AlphaMesh& mesh, const Fluid& fluid);
 
-// Volumetric flow rate (m³/s) out through the boundary faces whose three
-// nodes are all flagged (P1: the face's mean velocity times its outward
-// area vector); negative for inflow.
+// Volumetric flow rate (m³/s) out through the boundary faces with a
+// flagged node (P1: the face's mean velocity times its outward area
+// vector; the faces at the rim of a flagged patch reach its unflagged wall
+// nodes, at rest or sliding along the wall); negative for inflow.
 double boundary_flow_rate(const FluidNodes& nodes, const geometry::AlphaMesh& mesh, const std::vector<char>& flagged);
 
 }  // namespace millsim::pfem

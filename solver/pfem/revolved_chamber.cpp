@@ -87,7 +87,7 @@ ChamberFluid chamber_fluid(const RevolvedChamber& c, double spacing)
         const Eigen::Vector3d x((r + dr) * std::cos(angle), (r + dr) * std::sin(angle), z + dz);
         const bool inlet = static_wall && z <= eps && std::hypot(x.x() - c.patch_centre, x.y()) < c.inlet_radius;
         const bool outlet = static_wall && z >= c.height - eps && std::hypot(x.x() + c.patch_centre, x.y()) < c.outlet_radius;
-        n.position.push_back(x);
+        n.position.push_back(c.base + x);
         n.velocity.push_back(Eigen::Vector3d::Zero());
         n.wall.push_back(agitator || (static_wall && !outlet));
         n.wall_velocity.push_back(Eigen::Vector3d::Zero());
@@ -102,34 +102,17 @@ ChamberFluid chamber_fluid(const RevolvedChamber& c, double spacing)
   return fluid;
 }
 
-void set_agitator_speed(ChamberFluid& fluid, double omega)
+std::unique_ptr<FluidDomain> chamber_domain(const RevolvedChamber& c, const ChamberFluid& nodes, const Fluid& fluid,
+                                            double inflow_rate, FluidDomainSettings settings)
 {
-  FluidNodes& n = fluid.nodes;
-  for (std::size_t a = 0; a < n.size(); ++a) {
-    if (!fluid.agitator[a]) continue;
-    n.wall_velocity[a] = Eigen::Vector3d(-omega * n.position[a].y(), omega * n.position[a].x(), 0);
-    n.velocity[a] = n.wall_velocity[a];
-  }
-}
-
-double set_inflow(ChamberFluid& fluid, const geometry::AlphaMesh& mesh, double rate)
-{
-  FluidNodes& n = fluid.nodes;
-  double flux_per_speed = 0;  // m², into the fluid at U = 1 (P1: each face's mean of its nodes' u·n)
-  for (const auto& f : mesh.boundary_faces) {
-    int inlet_nodes = 0;
-    for (int a : f) inlet_nodes += fluid.inlet[static_cast<std::size_t>(a)];
-    if (inlet_nodes == 0) continue;
-    const Eigen::Vector3d& x0 = n.position[static_cast<std::size_t>(f[0])];
-    const Eigen::Vector3d outward_area =
-        0.5 * (n.position[static_cast<std::size_t>(f[1])] - x0).cross(n.position[static_cast<std::size_t>(f[2])] - x0);
-    flux_per_speed -= outward_area.z() * inlet_nodes / 3.0;
-  }
-  if (!(flux_per_speed > 0)) throw std::invalid_argument("revolved chamber: the mesh has no inlet face");
-  const double speed = rate / flux_per_speed;
-  for (std::size_t a = 0; a < n.size(); ++a)
-    if (fluid.inlet[a]) n.velocity[a] = n.wall_velocity[a] = Eigen::Vector3d(0, 0, speed);
-  return speed;
+  check(inflow_rate <= 0 || c.inlet_radius > 0, "an inflow needs an inlet patch (inlet_radius > 0)");
+  settings.agitator = FluidAgitator{nodes.agitator, c.base, Eigen::Vector3d::UnitZ()};
+  // The patches as chamber_fluid flags them: the floor's and the lid's
+  // nodes closer to the patch centre than its radius.
+  if (inflow_rate > 0) settings.inflow = FluidSection{c.base + Eigen::Vector3d(c.patch_centre, 0, 0), Eigen::Vector3d::UnitZ(), inflow_rate, c.inlet_radius};
+  if (c.outlet_radius > 0)
+    settings.outflow = FluidSection{c.base + Eigen::Vector3d(-c.patch_centre, 0, c.height), -Eigen::Vector3d::UnitZ(), 0, c.outlet_radius};
+  return std::make_unique<FluidDomain>(nodes.nodes, std::vector<double>(nodes.nodes.size(), nodes.spacing), fluid, std::move(settings));
 }
 
 }  // namespace millsim::pfem

@@ -13,8 +13,9 @@
 // ring (every other ring turned by half a spacing, so that Delaunay meets
 // no four cospherical nodes in a row).
 
-#include "fractional_step.hpp"
+#include "fluid_domain.hpp"
 
+#include <memory>
 #include <vector>
 
 namespace millsim::pfem {
@@ -25,6 +26,7 @@ struct RevolvedDisc {
 };
 
 struct RevolvedChamber {
+  Eigen::Vector3d base = Eigen::Vector3d::Zero();  // m, the centre of the floor
   double casing_radius = 0;  // m
   double height = 0;         // m, floor to lid
   double shaft_radius = 0;   // m; the shaft runs from floor to lid
@@ -33,16 +35,16 @@ struct RevolvedChamber {
   // Taylor–Couette flow of infinitely long cylinders).
   bool slip_ends = false;
   // Circular patches as the HIG5's (geometry/hig5_mill): the inlet in the
-  // floor centred at x = +patch_centre, the outlet in the lid at x =
-  // −patch_centre (radius 0: none). Outlet nodes hold p = 0 with the
+  // floor centred at x = +patch_centre from the axis, the outlet in the lid
+  // at x = −patch_centre (radius 0: none). Outlet nodes hold p = 0 with the
   // do-nothing condition (FractionalStep's outflow); inlet nodes are walls
-  // whose velocity set_inflow prescribes.
+  // whose velocity the domain's inflow prescribes (chamber_domain).
   double patch_centre = 0, inlet_radius = 0, outlet_radius = 0;  // m
 };
 
 struct ChamberFluid {
   FluidNodes nodes;            // every node fixed; wall velocities zero until set_agitator_speed
-  std::vector<char> agitator;  // per node: on the shaft or a disc (rotates)
+  std::vector<char> agitator;  // per node: on the shaft or a disc (turns)
   std::vector<char> casing;    // per node: on the casing, floor or lid (static), not an inlet or outlet node
   std::vector<char> inlet;     // per node: on the inlet patch
   double spacing = 0;          // m
@@ -53,12 +55,13 @@ struct ChamberFluid {
 // that is not positive).
 ChamberFluid chamber_fluid(const RevolvedChamber& chamber, double spacing);
 
-// The agitator's nodes held at ω·ẑ × x (rad/s about +z), their velocity too.
-void set_agitator_speed(ChamberFluid& fluid, double omega);
-
-// The inlet's nodes held at the upward plug velocity U whose P1 flux
-// through the floor's faces of `mesh` is `rate` (m³/s); returns U (m/s).
-// Throws std::invalid_argument when the mesh has no inlet face.
-double set_inflow(ChamberFluid& fluid, const geometry::AlphaMesh& mesh, double rate);
+// The chamber's fluid on the nodes of chamber_fluid, fixed: the agitator
+// (FluidAgitator) turning about the chamber's axis at the speed that
+// FluidDomain::set_agitator_speed sets (at rest until then), the inlet
+// patch delivering `inflow_rate` (m³/s; 0: closed) and the outlet patch
+// open. `settings` gives the rest (α, the pressure solver). Throws
+// std::invalid_argument for an inflow without an inlet patch.
+std::unique_ptr<FluidDomain> chamber_domain(const RevolvedChamber& chamber, const ChamberFluid& nodes, const Fluid& fluid,
+                                            double inflow_rate, FluidDomainSettings settings = {});
 
 }  // namespace millsim::pfem

@@ -2,12 +2,12 @@
 // simplified HIG5's dimensions (geometry/hig5_mill), two discs.
 
 #include "solver/pfem/revolved_chamber.hpp"
-#include "geometry/alpha_mesh.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
 
 namespace millsim::pfem {
 namespace {
@@ -44,8 +44,12 @@ TEST(RevolvedChamber, NodesLieInTheFluidAndOnTheirWalls)
     EXPECT_EQ(f.agitator[a] != 0, on_disc || r <= c.shaft_radius + eps) << a;
     const bool on_casing = !f.agitator[a] && (r >= c.casing_radius - eps || z <= eps || z >= c.height - eps);
     EXPECT_EQ(f.casing[a] || f.inlet[a] || f.nodes.outflow[a], on_casing) << a;
-    if (f.inlet[a]) EXPECT_LT(std::hypot(x.x() - c.patch_centre, x.y()), c.inlet_radius) << a;
-    if (f.nodes.outflow[a]) EXPECT_LT(std::hypot(x.x() + c.patch_centre, x.y()), c.outlet_radius) << a;
+    if (f.inlet[a]) {
+      EXPECT_LT(std::hypot(x.x() - c.patch_centre, x.y()), c.inlet_radius) << a;
+    }
+    if (f.nodes.outflow[a]) {
+      EXPECT_LT(std::hypot(x.x() + c.patch_centre, x.y()), c.outlet_radius) << a;
+    }
     EXPECT_EQ(f.nodes.wall[a] != 0, f.agitator[a] || f.casing[a] || f.inlet[a]) << a;  // outlet nodes are open
     EXPECT_TRUE(f.nodes.fixed[a]);
     agitator += f.agitator[a];
@@ -68,29 +72,51 @@ TEST(RevolvedChamber, MeshFillsTheChamberAndTheInflowIsTheRate)
   // and the discs' faces, whose tetrahedra touch only agitator nodes and
   // are dropped with the discs' insides.
   const RevolvedChamber c = two_disc_chamber();
-  ChamberFluid f = chamber_fluid(c, 0.005);
-  const geometry::AlphaMesh mesh = geometry::alpha_mesh(f.nodes.position, std::vector<double>(f.nodes.size(), 0.005), 1.3,
-                                                        geometry::DelaunayThreads::one, f.agitator);
+  const ChamberFluid f = chamber_fluid(c, 0.005);
+  const double rate = 0.24 / 3600;
+  const std::unique_ptr<FluidDomain> domain = chamber_domain(c, f, Fluid::newtonian(1000, 1e-3), rate);
   double expected = pi * (c.casing_radius * c.casing_radius - c.shaft_radius * c.shaft_radius) * c.height;
   for (const RevolvedDisc& d : c.discs)
     expected -= pi * (d.radius * d.radius - c.shaft_radius * c.shaft_radius) * (d.top - d.bottom);
-  const double volume = mesh.volume(f.nodes.position);
-  std::printf("%zu nodes, %zu tetrahedra, volume %.6g m³ against %.6g m³ (%+.3f%%)\n", f.nodes.size(), mesh.tetrahedra.size(),
+  const double volume = domain->volume();
+  std::printf("%zu nodes, %zu tetrahedra, volume %.6g m³ against %.6g m³ (%+.3f%%)\n", f.nodes.size(), domain->mesh().tetrahedra.size(),
               volume, expected, 100 * (volume / expected - 1));
   EXPECT_NEAR(volume, expected, 0.01 * expected);
 
   // Inflow: the P1 flux in through the boundary (every face's mean u·n,
-  // only the inlet's nodes moving) is the rate, to round-off.
-  const double rate = 0.24 / 3600;
-  const double speed = set_inflow(f, mesh, rate);
-  EXPECT_GT(speed, 0);
+  // only the inlet's nodes moving) is the rate, to round-off; the domain
+  // flagged the inlet's nodes as chamber_fluid did.
   double in = 0;
-  for (const auto& face : mesh.boundary_faces) {
-    const Eigen::Vector3d &x0 = f.nodes.position[face[0]], &x1 = f.nodes.position[face[1]], &x2 = f.nodes.position[face[2]];
+  const FluidNodes& n = domain->nodes();
+  for (const auto& face : domain->mesh().boundary_faces) {
+    const Eigen::Vector3d &x0 = n.position[face[0]], &x1 = n.position[face[1]], &x2 = n.position[face[2]];
     const Eigen::Vector3d outward_area = 0.5 * (x1 - x0).cross(x2 - x0);
-    in -= outward_area.dot(f.nodes.velocity[face[0]] + f.nodes.velocity[face[1]] + f.nodes.velocity[face[2]]) / 3;
+    in -= outward_area.dot(n.velocity[face[0]] + n.velocity[face[1]] + n.velocity[face[2]]) / 3;
   }
   EXPECT_NEAR(in, rate, 1e-12 * rate);
+  EXPECT_NEAR(domain->inflow_rate(), rate, 1e-12 * rate);
+  for (std::size_t a = 0; a < n.size(); ++a) {
+    EXPECT_EQ(n.velocity[a].squaredNorm() > 0, f.inlet[a] != 0) << a;
+    EXPECT_EQ(n.outflow[a], f.nodes.outflow[a]) << a;
+  }
+}
+
+TEST(RevolvedChamber, TheAgitatorTurnsAboutTheChamberAxis)
+{
+  RevolvedChamber c = two_disc_chamber();
+  c.base = Eigen::Vector3d(0.1, -0.2, 0.3);
+  const ChamberFluid f = chamber_fluid(c, 0.005);
+  const std::unique_ptr<FluidDomain> domain = chamber_domain(c, f, Fluid::newtonian(1000, 1e-3), 0);
+  const double omega = 30;
+  domain->set_agitator_speed(omega);
+  const FluidNodes& n = domain->nodes();
+  for (std::size_t a = 0; a < n.size(); ++a) {
+    const Eigen::Vector3d r = n.position[a] - c.base;
+    ASSERT_GE(r.z(), -1e-12) << a;  // the floor at the base
+    // ω·ẑ × (x − base) on the agitator, at rest elsewhere (the inlet closed).
+    const Eigen::Vector3d expected = f.agitator[a] ? Eigen::Vector3d(-omega * r.y(), omega * r.x(), 0) : Eigen::Vector3d::Zero();
+    EXPECT_LT((n.velocity[a] - expected).norm(), 1e-12) << a;
+  }
 }
 
 TEST(RevolvedChamber, PartsThatDoNotFitAreRefusedByName)
@@ -107,6 +133,9 @@ TEST(RevolvedChamber, PartsThatDoNotFitAreRefusedByName)
   c.discs[1].bottom = 0.025;
   EXPECT_THROW(chamber_fluid(c, 0.005), std::invalid_argument);  // overlaps disc 1
   EXPECT_THROW(chamber_fluid(two_disc_chamber(), 0.0), std::invalid_argument);
+  c = two_disc_chamber();
+  c.inlet_radius = 0;  // no inlet: no inflow
+  EXPECT_THROW(chamber_domain(c, chamber_fluid(c, 0.005), Fluid::newtonian(1000, 1e-3), 1e-5), std::invalid_argument);
 }
 
 }  // namespace

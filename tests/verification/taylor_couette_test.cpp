@@ -6,7 +6,6 @@
 // the infinitely long cylinders' Couette flow. The fluid torque on each
 // cylinder comes from the consistent wall reaction (solver/pfem/wall_load).
 
-#include "solver/pfem/fractional_step.hpp"
 #include "solver/pfem/revolved_chamber.hpp"
 #include "solver/pfem/wall_load.hpp"
 
@@ -14,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 namespace millsim::pfem {
 namespace {
@@ -26,14 +26,16 @@ constexpr int layers = 2;  // of nodes spacing apart in z, between the slip plan
 constexpr double height = layers * spacing;
 
 struct Couette {
-  ChamberFluid fluid;
-  geometry::AlphaMesh mesh;
+  ChamberFluid nodes;
+  std::unique_ptr<FluidDomain> domain;
 };
 
 // The annulus as a revolved chamber without discs (solver/pfem/revolved_chamber):
 // rings `spacing` apart, the inner cylinder (the shaft) turning at omega
-// (rad/s) about +z, the outer (the casing) at rest, every node fixed.
-Couette couette(double omega)
+// (rad/s) about +z, the outer (the casing) at rest, every node fixed. The
+// inner ring's own tetrahedra span the chords of the inner cylinder: solid
+// (inside it), dropped.
+Couette couette(const Fluid& fluid, double omega)
 {
   RevolvedChamber annulus;
   annulus.casing_radius = outer_radius;
@@ -41,12 +43,8 @@ Couette couette(double omega)
   annulus.height = height;
   annulus.slip_ends = true;
   Couette c{chamber_fluid(annulus, spacing), {}};
-  set_agitator_speed(c.fluid, omega);
-  // The inner ring's own tetrahedra span the chords of the inner cylinder:
-  // solid (inside it), dropped.
-  const FluidNodes& n = c.fluid.nodes;
-  c.mesh = geometry::alpha_mesh(n.position, std::vector<double>(n.size(), spacing), 1.3, geometry::DelaunayThreads::one,
-                                c.fluid.agitator);
+  c.domain = chamber_domain(annulus, c.nodes, fluid, 0);
+  c.domain->set_agitator_speed(omega);
   return c;
 }
 
@@ -57,19 +55,18 @@ struct Torques {
 
 // Stepped from rest until the inner torque changes by less than 1e-6 of
 // itself over 10 steps of dt.
-Torques steady_torques(Couette& c, const Fluid& fluid, double dt)
+Torques steady_torques(Couette& c, double dt)
 {
-  FractionalStep step;
+  const Eigen::Vector3d g = Eigen::Vector3d::Zero();
+  FluidDomain& d = *c.domain;
   Torques torques;
   double before = 0;
   for (int s = 1; s <= 2000; ++s) {
-    step.advance(c.fluid.nodes, c.mesh, fluid, Eigen::Vector3d::Zero(), dt);
+    d.advance(dt, g);
     torques.time += dt;
     if (s % 10) continue;
-    torques.inner =
-        wall_load(c.fluid.nodes, c.mesh, fluid, Eigen::Vector3d::Zero(), c.fluid.agitator, Eigen::Vector3d::Zero()).torque.z();
-    torques.outer =
-        wall_load(c.fluid.nodes, c.mesh, fluid, Eigen::Vector3d::Zero(), c.fluid.casing, Eigen::Vector3d::Zero()).torque.z();
+    torques.inner = d.agitator_torque(g);
+    torques.outer = wall_load(d.nodes(), d.mesh(), d.fluid(), g, c.nodes.casing, Eigen::Vector3d::Zero()).torque.z();
     if (std::abs(torques.inner - before) < 1e-6 * std::abs(torques.inner)) return torques;
     before = torques.inner;
   }
@@ -83,8 +80,8 @@ TEST(TaylorCouette, NewtonianTorqueAndProfileFollowTheClosedForm)
   // vortices start near 68 for R1/R2 = 0.5, and later for 2/3).
   const double mu = 1.0, omega = 2.0;
   const Fluid fluid = Fluid::newtonian(1000.0, mu);
-  Couette c = couette(omega);
-  const Torques t = steady_torques(c, fluid, 0.01);
+  Couette c = couette(fluid, omega);
+  const Torques t = steady_torques(c, 0.01);
   const double r1 = inner_radius, r2 = outer_radius;
   const double expected = 4 * pi * mu * height * r1 * r1 * r2 * r2 * omega / (r2 * r2 - r1 * r1);
   std::printf("torque on the inner cylinder %.6g N·m (closed form %.6g: %+.3f%%), on the outer %.6g, steady after %.2f s\n",
@@ -98,7 +95,7 @@ TEST(TaylorCouette, NewtonianTorqueAndProfileFollowTheClosedForm)
   // u_θ = A·r + B/r, within 1% of the wall speed Ω·R1 at every node.
   const double a = -omega * r1 * r1 / (r2 * r2 - r1 * r1), b = omega * r1 * r1 * r2 * r2 / (r2 * r2 - r1 * r1);
   double worst = 0;
-  const FluidNodes& n = c.fluid.nodes;
+  const FluidNodes& n = c.domain->nodes();
   for (std::size_t i = 0; i < n.size(); ++i) {
     const Eigen::Vector3d& x = n.position[i];
     const double r = std::hypot(x.x(), x.y());
@@ -155,9 +152,9 @@ TEST(TaylorCouette, CrossSlurryTorqueFollowsTheOneDimensionalSolution)
   const double r1 = inner_radius, r2 = outer_radius;
   const double newtonian = 4 * pi * slurry.viscosity * height * r1 * r1 * r2 * r2 * omega / (r2 * r2 - r1 * r1);
   ASSERT_LT(expected, 0.7 * newtonian);  // the premise: the thinning matters
-  Couette c = couette(omega);
-  const Torques t = steady_torques(c, slurry, 0.01);
-  const ElementRates rates = element_rates(c.fluid.nodes, c.mesh, slurry);
+  Couette c = couette(slurry, omega);
+  const Torques t = steady_torques(c, 0.01);
+  const ElementRates rates = element_rates(c.domain->nodes(), c.domain->mesh(), slurry);
   std::printf(
       "torque on the inner cylinder %.6g N·m (1D solution %.6g: %+.3f%%; Newtonian at mu0 %.6g), steady after %.2f s; "
       "shear rates up to %.3g 1/s, viscosities %.3g to %.3g Pa·s\n",
