@@ -63,7 +63,7 @@ Hig5Mill make_hig5_mill(const Hig5Dimensions& d)
 
   // Inlet and outlet: the floor and lid triangles whose centroids lie within
   // the patch circles (at x = ±(R + r_shaft)/2).
-  const double patch_centre = 0.5 * (R + r_shaft);
+  const double patch_centre = d.patch_centre();
   mill.casing.patch.assign(mill.casing.triangles.size(), no_patch);
   mill.inlet_area = mill.outlet_area = 0;
   for (std::size_t t = 0; t < mill.casing.triangles.size(); ++t) {

@@ -26,6 +26,8 @@ struct Hig5Dimensions {
   // between shaft and casing, on opposite sides (positions and size assumed).
   double inlet_diameter = 0.02;   // m
   double outlet_diameter = 0.02;  // m
+  // m from the axis: the inlet at +x, the outlet at −x.
+  double patch_centre() const { return 0.25 * (chamber_diameter + shaft_diameter); }
 };
 
 struct Hig5Mill {

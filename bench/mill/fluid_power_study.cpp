@@ -91,26 +91,18 @@ int main(int argc, char** argv)
   const pfem::Fluid fluid =
       fluid_name == "water" ? pfem::Fluid::newtonian(1000.0, 1.0e-3) : pfem::Fluid::cross(1480.0, 1.498, 0.006, 0.579, 1.331);
 
-  const geometry::Hig5Dimensions d;
+  geometry::Hig5Dimensions d;
   if (discs > d.disc_count) usage("--discs: the HIG5 has " + std::to_string(d.disc_count));
-  pfem::RevolvedChamber chamber;
-  chamber.casing_radius = d.chamber_diameter / 2;
-  chamber.shaft_radius = d.shaft_diameter / 2;
-  chamber.height = std::min(d.chamber_height, d.bottom_clearance + discs * d.disc_spacing);  // cut half a gap above the last disc
-  chamber.patch_centre = 0.5 * (chamber.casing_radius + chamber.shaft_radius);
-  chamber.inlet_radius = d.inlet_diameter / 2;
-  chamber.outlet_radius = d.outlet_diameter / 2;
-  for (int k = 0; k < discs; ++k) {
-    const double bottom = d.bottom_clearance + k * d.disc_spacing;
-    chamber.discs.push_back({bottom, bottom + d.disc_thickness, d.disc_diameter / 2});
-  }
+  d.disc_count = discs;
+  d.chamber_height = std::min(d.chamber_height, d.bottom_clearance + discs * d.disc_spacing);  // cut half a gap above the last disc
+  const pfem::RevolvedChamber chamber = pfem::hig5_chamber(d);
 
   const Eigen::Vector3d gravity(0, 0, -9.81);
   std::ofstream series;
   if (!csv.empty()) {
     series.open(csv);
     if (!series) usage("cannot write " + csv);
-    series << "rpm,time_s,omega_rad_s,torque_Nm,power_W,outflow_m3_s\n";
+    series << "rpm,time_s,omega_rad_s,torque_Nm,power_W,outflow_m3_s,dissipation_W\n";
   }
   for (double rpm : speeds) {
     const pfem::ChamberFluid nodes = pfem::chamber_fluid(chamber, spacing);
@@ -125,6 +117,7 @@ int main(int argc, char** argv)
     long long steps = 0;
     std::vector<double> window;  // powers over the last quarter
     double window_outflow = 0;   // their steps' outflows, summed
+    double window_dissipation = 0;  // W, their steps' viscous dissipation, summed
     try {
       while (t < end - 1e-12) {
         const double limit = steps == 0 ? spacing / (omega_final * chamber.discs.front().radius) : next_limit;
@@ -147,11 +140,23 @@ int main(int argc, char** argv)
           next_report += 0.05 * end;
         }
         const double out = water->outflow_rate();
+        // Viscous dissipation Σ_e V_e·μ_e·γ̇_e² (2μ·D:D = μ·γ̇²), W.
+        double dissipation = 0;
+        {
+          const pfem::ElementRates rates = pfem::element_rates(water->nodes(), water->mesh(), fluid);
+          const auto& x = water->nodes().position;
+          for (std::size_t e = 0; e < water->mesh().tetrahedra.size(); ++e) {
+            const auto& t = water->mesh().tetrahedra[e];
+            const double v = std::abs((x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]).dot(x[t[3]] - x[t[0]])) / 6;
+            dissipation += v * rates.viscosity[e] * rates.shear_rate[e] * rates.shear_rate[e];
+          }
+        }
+        if (t >= 0.75 * end) window_dissipation += dissipation;
         if (t >= 0.75 * end) {
           window.push_back(power);
           window_outflow += out;
         }
-        if (series) series << rpm << ',' << t << ',' << omega_at(t) << ',' << torque << ',' << power << ',' << out << '\n';
+        if (series) series << rpm << ',' << t << ',' << omega_at(t) << ',' << torque << ',' << power << ',' << out << ',' << dissipation << '\n';
       }
     } catch (const pfem::FluidDivergence& e) {
       std::printf("%g rpm: diverged at t = %.4g s (step %lld): %s\n", rpm, t, steps, e.what());
@@ -164,9 +169,10 @@ int main(int argc, char** argv)
     std::printf(
         "%s, %d discs, spacing %.4g m: %g rpm: %zu nodes, %zu tetrahedra, %lld steps, %.1f s wall (%.1f s per simulated second); "
         "fluid power over t >= %.3g s: %.4g W (std %.3g W); inflow %.4g m3/s (inlet speed %.3g m/s), mean outflow then %.4g "
-        "m3/s\n",
+        "m3/s; viscous dissipation then %.4g W\n",
         fluid_name.c_str(), discs, spacing, rpm, water->nodes().size(), water->mesh().tetrahedra.size(), steps, wall, wall / end, 0.75 * end, mean,
-        std::sqrt(square), inflow, inlet_speed, window_outflow / static_cast<double>(window.size()));
+        std::sqrt(square), inflow, inlet_speed, window_outflow / static_cast<double>(window.size()),
+        window_dissipation / static_cast<double>(window.size()));
     std::fflush(stdout);
   }
   return 0;

@@ -1,6 +1,5 @@
 #include "mesh_parts.hpp"
 
-#include "geometry/hig5_mill.hpp"
 #include "geometry/stl_file.hpp"
 #include "kernels/laws/triangle_distance.hpp"
 #include "solver/errors.hpp"
@@ -13,24 +12,30 @@
 
 namespace millsim::dem {
 
+geometry::Hig5Dimensions hig5_dimensions(const scene::MillSettings& m)
+{
+  geometry::Hig5Dimensions d;
+  d.base_centre = Eigen::Vector3d(m.base_center[0], m.base_center[1], m.base_center[2]);
+  d.chamber_diameter = m.chamber_diameter;
+  d.chamber_height = m.chamber_height;
+  d.shaft_diameter = m.shaft_diameter;
+  d.disc_diameter = m.disc_diameter;
+  d.disc_thickness = m.disc_thickness;
+  d.disc_count = m.disc_count;
+  d.disc_spacing = m.disc_spacing;
+  d.bottom_clearance = m.bottom_clearance;
+  d.element_size = m.element_size;
+  d.inlet_diameter = m.inlet_diameter;
+  d.outlet_diameter = m.outlet_diameter;
+  return d;
+}
+
 MeshParts build_mesh_parts(const scene::Scene& scene)
 {
   MeshParts result;
   if (scene.mill) {
     const scene::MillSettings& m = *scene.mill;
-    geometry::Hig5Dimensions d;
-    d.base_centre = Eigen::Vector3d(m.base_center[0], m.base_center[1], m.base_center[2]);
-    d.chamber_diameter = m.chamber_diameter;
-    d.chamber_height = m.chamber_height;
-    d.shaft_diameter = m.shaft_diameter;
-    d.disc_diameter = m.disc_diameter;
-    d.disc_thickness = m.disc_thickness;
-    d.disc_count = m.disc_count;
-    d.disc_spacing = m.disc_spacing;
-    d.bottom_clearance = m.bottom_clearance;
-    d.element_size = m.element_size;
-    d.inlet_diameter = m.inlet_diameter;
-    d.outlet_diameter = m.outlet_diameter;
+    const geometry::Hig5Dimensions d = hig5_dimensions(m);
     geometry::Hig5Mill mill;
     try {
       mill = geometry::make_hig5_mill(d);

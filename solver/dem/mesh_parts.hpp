@@ -2,6 +2,7 @@
 // The scene's rigid triangle-mesh parts: the generated HIG5 ([mill]) and the
 // STL parts ([mesh_walls]), each with its material and prescribed rotation.
 
+#include "geometry/hig5_mill.hpp"
 #include "geometry/triangle_mesh.hpp"
 #include "solver/scene/scene.hpp"
 
@@ -21,6 +22,9 @@ struct MeshParts {
   double chamber_volume = 0;   // m³, left for media and fluid
   double inlet_area = 0, outlet_area = 0;  // m², of the marked casing triangles
 };
+
+// The mill's dimensions ([mill]) for the geometry generator.
+geometry::Hig5Dimensions hig5_dimensions(const scene::MillSettings& m);
 
 // Throws InputError naming the key (mill.*, mesh_walls.NAME.file) when a part
 // cannot be built or read.

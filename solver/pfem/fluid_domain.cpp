@@ -1,7 +1,5 @@
 #include "fluid_domain.hpp"
 
-#include "wall_load.hpp"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -165,16 +163,22 @@ void FluidDomain::set_agitator_speed(double omega)
   const Eigen::Vector3d w = omega * agitator.axis;
   for (std::size_t a = 0; a < nodes_.size(); ++a) {
     if (!agitator.nodes[a]) continue;
+    // The velocity stays the last step's: the step's inertia at the wall
+    // (FractionalStep::wall_momentum) is the change to this.
     nodes_.wall_velocity[a] = w.cross(nodes_.position[a] - agitator.axis_point);
-    nodes_.velocity[a] = nodes_.wall_velocity[a];
   }
+}
+
+WallLoad FluidDomain::wall_load(const std::vector<char>& part, const Eigen::Vector3d& reference, const Eigen::Vector3d& gravity) const
+{
+  return pfem::wall_load(nodes_, mesh_, fluid_, gravity, part, reference, step_.wall_momentum());
 }
 
 double FluidDomain::agitator_torque(const Eigen::Vector3d& gravity) const
 {
   if (!settings_.agitator) throw std::logic_error("FluidDomain::agitator_torque: the domain has no agitator");
   const FluidAgitator& agitator = *settings_.agitator;
-  return wall_load(nodes_, mesh_, fluid_, gravity, agitator.nodes, agitator.axis_point).torque.dot(agitator.axis);
+  return wall_load(agitator.nodes, agitator.axis_point, gravity).torque.dot(agitator.axis);
 }
 
 void FluidDomain::flag_wall_nodes()

@@ -29,6 +29,7 @@
 // nodes only is dropped (unless drop_wall_tetrahedra is off).
 
 #include "fractional_step.hpp"
+#include "wall_load.hpp"
 
 #include <optional>
 
@@ -138,12 +139,16 @@ public:
   double inflow_rate() const;
   double outflow_rate() const;
   const geometry::AlphaMesh& mesh() const { return mesh_; }
-  // The agitator's angular velocity (rad/s about its axis) from the next
-  // step on. Throws std::logic_error without an agitator.
+  // The agitator's angular velocity (rad/s about its axis) at the end of
+  // the next step (its wall velocity; the nodes' velocity is the last
+  // step's until then). Throws std::logic_error without an agitator.
   void set_agitator_speed(double omega);
+  // The fluid's load on the wall nodes flagged in `part` (torque about
+  // `reference`), from the wall reaction of the last step (pfem/wall_load,
+  // with the step's momentum terms).
+  WallLoad wall_load(const std::vector<char>& part, const Eigen::Vector3d& reference, const Eigen::Vector3d& gravity) const;
   // The fluid's torque on the agitator about its axis (N·m; negative when
-  // the fluid resists a positive ω), from the wall reaction of the last
-  // step (pfem/wall_load).
+  // the fluid resists a positive ω).
   double agitator_torque(const Eigen::Vector3d& gravity) const;
   const Fluid& fluid() const { return fluid_; }
   int remeshes() const { return remeshes_; }

@@ -103,6 +103,7 @@ void FractionalStep::explicit_terms(const FluidNodes& nodes, const geometry::Alp
   report.min_viscosity = std::numeric_limits<double>::infinity();
   lumped_.assign(n, 0.0);      // m³
   forces_.assign(n, zero);     // N
+  convection_.assign(n, zero);  // N
   viscosity_.resize(elements_.size());
   convective_speed_.resize(elements_.size());
   convective_rate_.assign(elements_.size(), zero);
@@ -139,7 +140,7 @@ void FractionalStep::explicit_terms(const FluidNodes& nodes, const geometry::Alp
       // The transposed half of the viscous stress, explicit (the other half,
       // μ·∇u, is implicit in the predictor).
       forces_[i] -= mu * el.volume * velocity_gradient.transpose() * el.gradient.row(a).transpose();
-      if (convects) forces_[i] -= rho * el.volume / 20 * velocity_gradient * (convective_sum + convective[a]);
+      if (convects) convection_[i] -= rho * el.volume / 20 * velocity_gradient * (convective_sum + convective[a]);
     }
     if (!nodes.outflow.empty())
       for (int k = 0; k < 4; ++k) {
@@ -182,7 +183,7 @@ void FractionalStep::stabilise_convection(const geometry::AlphaMesh& mesh, doubl
     const double size = element_size(el.volume);
     const double tau = 1 / (4 * viscosity_[e] / (size * size) + 2 * rho * convective_speed_[e] / size + rho / dt);
     for (int a = 0; a < 4; ++a)
-      forces_[node(t[a])] -= tau * rho * rho * el.volume * el.gradient.row(a).dot(convective_mean_[e]) * residual;
+      convection_[node(t[a])] -= tau * rho * rho * el.volume * el.gradient.row(a).dot(convective_mean_[e]) * residual;
   }
 }
 
@@ -354,8 +355,8 @@ FluidStepReport FractionalStep::advance(FluidNodes& nodes, const geometry::Alpha
   predicted_.resize(n);
   for (int c = 0; c < 3; ++c) {
     for (std::size_t a = 0; a < n; ++a) {
-      rhs_[a] = lumped_[a] * (rho / dt * nodes.velocity[a][c] + rho * gravity[c] + at_or(nodes.volume_force, a, zero)[c]) + forces_[a][c] -
-                pressure_forces_[a][c];
+      rhs_[a] = lumped_[a] * (rho / dt * nodes.velocity[a][c] + rho * gravity[c] + at_or(nodes.volume_force, a, zero)[c]) + forces_[a][c] +
+                convection_[a][c] - pressure_forces_[a][c];
       held_values_[a] = at_or(nodes.wall_velocity, a, zero)[c];
       guess_[a] = nodes.velocity[a][c];
     }
@@ -427,12 +428,14 @@ FluidStepReport FractionalStep::advance(FluidNodes& nodes, const geometry::Alpha
 
   // 3. Correction with the lumped gradient of the increment.
   nodal_pressure_forces(tetrahedra, increment);
+  wall_momentum_.assign(n, zero);
   for (std::size_t a = 0; a < n; ++a) {
     Eigen::Vector3d u = predicted_[a];
     if (!nodes.wall[a] && mesh.in_fluid[a]) {
       u -= dt / rho * pressure_forces_[a] / lumped_[a];
       project_slip(a, u);
     }
+    if (nodes.wall[a]) wall_momentum_[a] = convection_[a] - rho * lumped_[a] / dt * (u - nodes.velocity[a]);
     if (!u.allFinite()) throw FluidDivergence(a, "non-finite velocity");
     nodes.velocity[a] = u;
   }

@@ -119,6 +119,16 @@ public:
   // sections and gauge nodes).
   const std::vector<char>& held() const { return held_; }
 
+  // Per node, of the last step (N): on wall nodes, the part of the force
+  // the fluid puts on the wall that its stress does not give (wall_load):
+  // the explicit convection into the node's share of the fluid, with its
+  // stabilisation, less the rate of change of that share's momentum,
+  // ρ·M_L·(uⁿ⁺¹ − uⁿ)/Δt (a wall speeding up); 0 elsewhere. With them the
+  // wall reactions are the predictor's rows at the wall nodes, and the
+  // walls' loads balance the fluid's momentum discretely. Empty before
+  // the first step.
+  const std::vector<Eigen::Vector3d>& wall_momentum() const { return wall_momentum_; }
+
   // Global volume correction (empty: none): after the pressure correction,
   // every free-surface node's velocity gets one common λ along its surface
   // normal so that the volume rate of the step's motion (the P1 flux
@@ -161,6 +171,7 @@ private:
   std::vector<double> lumped_, rhs_, held_values_, guess_;
   std::vector<double> viscosity_, convective_speed_, weights_;  // per tetrahedron
   std::vector<Eigen::Vector3d> forces_, pressure_forces_, predicted_, projection_, surface_weight_;
+  std::vector<Eigen::Vector3d> convection_, wall_momentum_;  // per node: the explicit convection and its stabilisation (N); wall_momentum()
   std::vector<Eigen::Vector3d> convective_mean_, convective_rate_, convective_projection_;  // c̄ and (c̄·∇)u per tetrahedron, Π_c per node
   std::optional<double> volume_rate_target_;
   double free_surface_distance_ = 0;

@@ -37,6 +37,23 @@ void check(bool ok, const std::string& what)
 
 }  // namespace
 
+RevolvedChamber hig5_chamber(const geometry::Hig5Dimensions& d)
+{
+  RevolvedChamber c;
+  c.base = d.base_centre;
+  c.casing_radius = d.chamber_diameter / 2;
+  c.shaft_radius = d.shaft_diameter / 2;
+  c.height = d.chamber_height;
+  c.patch_centre = d.patch_centre();
+  c.inlet_radius = d.inlet_diameter / 2;
+  c.outlet_radius = d.outlet_diameter / 2;
+  for (int k = 0; k < d.disc_count; ++k) {
+    const double bottom = d.bottom_clearance + k * d.disc_spacing;
+    c.discs.push_back({bottom, bottom + d.disc_thickness, d.disc_diameter / 2});
+  }
+  return c;
+}
+
 ChamberFluid chamber_fluid(const RevolvedChamber& c, double spacing)
 {
   check(spacing > 0, "the node spacing must be positive, not " + std::to_string(spacing) + " m");

@@ -14,6 +14,7 @@
 // no four cospherical nodes in a row).
 
 #include "fluid_domain.hpp"
+#include "geometry/hig5_mill.hpp"
 
 #include <memory>
 #include <vector>
@@ -49,6 +50,9 @@ struct ChamberFluid {
   std::vector<char> inlet;     // per node: on the inlet patch
   double spacing = 0;          // m
 };
+
+// The simplified HIG5's chamber (its shaft, discs, inlet and outlet).
+RevolvedChamber hig5_chamber(const geometry::Hig5Dimensions& d);
 
 // Throws std::invalid_argument naming the dimension that does not fit (a
 // disc beyond the casing or the lid, a shaft wider than a disc, a spacing

@@ -8,12 +8,18 @@
 namespace millsim::pfem {
 
 WallLoad wall_load(const FluidNodes& nodes, const geometry::AlphaMesh& mesh, const Fluid& fluid, const Eigen::Vector3d& gravity,
-                   const std::vector<char>& part, const Eigen::Vector3d& reference)
+                   const std::vector<char>& part, const Eigen::Vector3d& reference, const std::vector<Eigen::Vector3d>& momentum)
 {
-  if (part.size() != nodes.size())
-    throw std::invalid_argument("wall_load: " + std::to_string(part.size()) + " part flags for " + std::to_string(nodes.size()) +
-                                " nodes");
+  if (part.size() != nodes.size() || (!momentum.empty() && momentum.size() != nodes.size()))
+    throw std::invalid_argument("wall_load: " + std::to_string(part.size()) + " part flags and " + std::to_string(momentum.size()) +
+                                " momentum terms for " + std::to_string(nodes.size()) + " nodes");
   WallLoad load;
+  if (!momentum.empty())
+    for (std::size_t a = 0; a < nodes.size(); ++a) {
+      if (!part[a]) continue;
+      load.force += momentum[a];
+      load.torque += (nodes.position[a] - reference).cross(momentum[a]);
+    }
   for (std::size_t e = 0; e < mesh.tetrahedra.size(); ++e) {
     const auto& t = mesh.tetrahedra[e];
     bool touches = false;

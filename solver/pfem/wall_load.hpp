@@ -12,9 +12,14 @@
 // p·N_a·n dA exactly (the hydrostatic load); the wall traction it sums is
 // second-order accurate, where the traction of the wall's own elements
 // (σ_e·n, the gradient of one element) is first order. The fluid's inertia
-// at the wall nodes, ρ·∫N_a·Du/Dt, is left out: its torque about the axis
-// of a steady rotating flow vanishes (centripetal), and the mass it weighs
-// is the half-layer of fluid next to the wall.
+// at the wall nodes, ρ·∫N_a·Du/Dt, is added from the step when given
+// (FractionalStep::wall_momentum: the momentum the wall nodes' share of
+// the fluid gains, and what convection and its stabilisation bring into
+// it). It matters where the flow is under-resolved: at the cell Reynolds
+// numbers of water in the mill (10⁴) the stabilisation, not the viscosity,
+// carries most of the momentum from the agitator into the fluid. Without
+// it (a steady, resolved flow, e.g. Taylor–Couette) the load is the
+// stress's alone.
 
 #include "fractional_step.hpp"
 
@@ -30,8 +35,11 @@ struct WallLoad {
 };
 
 // Summed over the nodes flagged in `part` (per node, 1: on that wall); the
-// torque about `reference` (a point of the rotation axis, m).
+// torque about `reference` (a point of the rotation axis, m). `momentum`:
+// FractionalStep::wall_momentum() of the step that led to the state, or
+// empty.
 WallLoad wall_load(const FluidNodes& nodes, const geometry::AlphaMesh& mesh, const Fluid& fluid, const Eigen::Vector3d& gravity,
-                   const std::vector<char>& part, const Eigen::Vector3d& reference);
+                   const std::vector<char>& part, const Eigen::Vector3d& reference,
+                   const std::vector<Eigen::Vector3d>& momentum = {});
 
 }  // namespace millsim::pfem

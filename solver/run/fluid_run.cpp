@@ -3,6 +3,7 @@
 #include "solver/errors.hpp"
 #include "solver/scene/scene_schema.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -29,9 +30,10 @@ std::array<double, 6> fluid_extent(const pfem::FluidDomain& fluid)
 
 }  // namespace
 
-FluidRun::FluidRun(pfem::FluidDomain& fluid, std::string model)
+FluidRun::FluidRun(pfem::FluidDomain& fluid, std::string model, const scene::PartRotation* agitator)
     : fluid_(fluid),
       model_(std::move(model)),
+      agitator_(agitator),
       initial_nodes_(fluid.nodes().size()),
       initial_volume_(fluid.volume()),
       initial_extent_(fluid_extent(fluid))
@@ -41,6 +43,8 @@ FluidRun::FluidRun(pfem::FluidDomain& fluid, std::string model)
 void FluidRun::advance(long long step, double dt, const Eigen::Vector3d& gravity)
 {
   const double t = step * dt;
+  const double omega = agitator_ ? agitator_->angular_velocity(t) : 0.0;
+  if (agitator_) fluid_.set_agitator_speed(omega);
   pfem::FluidDomainReport report;
   try {
     report = fluid_.advance(dt, gravity);
@@ -49,6 +53,12 @@ void FluidRun::advance(long long step, double dt, const Eigen::Vector3d& gravity
         step, t, "fluid node " + std::to_string(diverged.node()),
         "non-finite fluid velocity or pressure: the fluid step diverged (time step too large for the mesh, or the mesh "
         "tangled)");
+  }
+  if (agitator_) {
+    const auto start = std::chrono::steady_clock::now();
+    drive_torque_ = -fluid_.agitator_torque(gravity);  // the drive holds the agitator against the fluid's torque
+    drive_power_ = drive_torque_ * omega;
+    wall_load_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
   remesh_s_ += report.remesh_s;
   assemble_s_ += report.step.assemble_s;
@@ -157,7 +167,8 @@ void FluidRun::add_summary(nlohmann::ordered_json& s) const
       {"volume_correction_m3", volume_correction_},
       {"initial_extent_m", initial_extent_},
       {"kinetic_energy_J", kinetic_energy_},
-      {"times_s", {{"remesh", remesh_s_}, {"assemble", assemble_s_}, {"factorise", factorise_s_}, {"solve", solve_s_}}}};
+      {"times_s",
+       {{"remesh", remesh_s_}, {"assemble", assemble_s_}, {"factorise", factorise_s_}, {"solve", solve_s_}, {"wall_load", wall_load_s_}}}};
 }
 
 std::string FluidRun::setup_line(double dt) const

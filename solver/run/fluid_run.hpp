@@ -8,6 +8,7 @@
 #include "solver/io/results_frame.hpp"
 #include "solver/io/timeseries_writer.hpp"
 #include "solver/pfem/fluid_domain.hpp"
+#include "solver/scene/scene.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -18,10 +19,18 @@ namespace millsim::run {
 
 class FluidRun {
 public:
-  FluidRun(pfem::FluidDomain& fluid, std::string model);
+  // `agitator`: the rotation of the domain's agitator (the mill's shaft and
+  // discs), or null without one.
+  FluidRun(pfem::FluidDomain& fluid, std::string model, const scene::PartRotation* agitator);
 
-  // One fluid step of dt ending at step `step`; throws SimulationError.
+  // One fluid step of dt ending at step `step`, the agitator at its speed
+  // at the step's end; throws SimulationError.
   void advance(long long step, double dt, const Eigen::Vector3d& gravity);
+  // Of the last step: the torque the drive applies against the fluid about
+  // the agitator's axis (N·m) and its power T·ω (W); 0 without an agitator.
+  double drive_torque() const { return drive_torque_; }
+  double drive_power() const { return drive_power_; }
+  double kinetic_energy() const { return kinetic_energy_; }  // J, after the last step
   // Throws SimulationError when a node is faster than max_speed (m/s).
   void check_speed(long long step, double time, double max_speed) const;
 
@@ -34,6 +43,7 @@ public:
 private:
   pfem::FluidDomain& fluid_;
   std::string model_;
+  const scene::PartRotation* agitator_;
   std::size_t initial_nodes_;
   double initial_volume_;
   std::array<double, 6> initial_extent_;
@@ -41,7 +51,8 @@ private:
   double kinetic_energy_ = 0;         // J, after the last step
   double max_speed_ = 0;              // m/s, after the last step
   double limit_ = 0;                  // s, the convective limit for the next step (0: none yet)
-  double remesh_s_ = 0, assemble_s_ = 0, factorise_s_ = 0, solve_s_ = 0;
+  double drive_torque_ = 0, drive_power_ = 0;
+  double remesh_s_ = 0, assemble_s_ = 0, factorise_s_ = 0, solve_s_ = 0, wall_load_s_ = 0;
   double volume_correction_ = 0;  // m³, added by the volume correction so far
 };
 

@@ -4,10 +4,11 @@
 
 namespace millsim::run {
 
-void PowerMeter::add(double t, double dt, double torque, double power, double absorbed)
+void PowerMeter::add(double t, double dt, double torque, double power, double absorbed, double fluid_power)
 {
   interval_torque_ += torque;
   interval_power_ += power;
+  interval_fluid_power_ += fluid_power;
   ++interval_count_;
   // The window's first step only opens it (its energy is the start value).
   if (t - dt < window_start_) return;
@@ -19,13 +20,15 @@ void PowerMeter::add(double t, double dt, double torque, double power, double ab
   power_mean_ += delta / n;
   power_m2_ += delta * (power - power_mean_);
   torque_mean_ += (torque - torque_mean_) / n;
+  fluid_power_mean_ += (fluid_power - fluid_power_mean_) / n;
 }
 
 PowerMeter::Interval PowerMeter::take_interval()
 {
   const double n = static_cast<double>(interval_count_);
-  const Interval mean = interval_count_ ? Interval{interval_torque_ / n, interval_power_ / n} : Interval{0, 0};
-  interval_torque_ = interval_power_ = 0;
+  const Interval mean =
+      interval_count_ ? Interval{interval_torque_ / n, interval_power_ / n, interval_fluid_power_ / n} : Interval{0, 0, 0};
+  interval_torque_ = interval_power_ = interval_fluid_power_ = 0;
   interval_count_ = 0;
   return mean;
 }

@@ -15,9 +15,9 @@ public:
   explicit PowerMeter(double window_start) : window_start_(window_start) {}
 
   // One step of length dt ending at time t: the drive torque (N·m, summed
-  // over the turning parts), its power (W) and the work the contacts absorbed
-  // in the step (J).
-  void add(double t, double dt, double torque, double power, double absorbed);
+  // over the turning parts), its power (W), the work the contacts absorbed
+  // in the step (J) and the part of the power that went into the fluid (W).
+  void add(double t, double dt, double torque, double power, double absorbed, double fluid_power);
 
   // The media's energy (kinetic + rotational + potential, J) when the window
   // opens and when it closes.
@@ -38,7 +38,7 @@ public:
 
   // Means since the previous call (0 when no step was added), then restart.
   struct Interval {
-    double torque, power;
+    double torque, power, fluid_power;
   };
   Interval take_interval();
 
@@ -46,13 +46,14 @@ public:
   double window_power_mean() const { return power_mean_; }
   double window_power_std() const;  // population standard deviation of the per-step power
   double window_torque_mean() const { return torque_mean_; }
+  double window_fluid_power_mean() const { return fluid_power_mean_; }
 
 private:
   double window_start_;
-  double interval_torque_ = 0, interval_power_ = 0;
+  double interval_torque_ = 0, interval_power_ = 0, interval_fluid_power_ = 0;
   std::size_t interval_count_ = 0;
   std::size_t window_count_ = 0;
-  double power_mean_ = 0, power_m2_ = 0, torque_mean_ = 0;  // Welford
+  double power_mean_ = 0, power_m2_ = 0, torque_mean_ = 0, fluid_power_mean_ = 0;  // Welford
   double drive_work_ = 0, absorbed_work_ = 0, energy_start_ = 0;
 };
 

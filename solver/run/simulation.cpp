@@ -118,8 +118,14 @@ public:
         report_insertion();
       }
       if (world_.fluid) {
-        fluid_.emplace(*world_.fluid, scene_.fluid->cross ? "cross" : "newtonian");
+        // The mill's agitator drives the fluid that fills its chamber.
+        const scene::PartRotation* agitator = scene_.fluid->fills_mill ? &scene_.mill->agitator : nullptr;
+        fluid_.emplace(*world_.fluid, scene_.fluid->cross ? "cross" : "newtonian", agitator);
         if (options_.show_progress) log_ << fluid_->setup_line(dt_);
+        if (!power_ && !world_.meshes.parts.empty()) {
+          power_.emplace(scene_.power_window_start);
+          if (power_->window_open(0.0)) power_->set_energy_at_start(media_energy());
+        }
       }
       prepare_directory(options_.output_directory);
       io::write_text_atomically(options_.output_directory / "scene.toml", scene::resolved_scene_toml(scene_.resolved, millsim_version()));
@@ -150,7 +156,8 @@ public:
       const PowerMeter::Balance b = power_->balance(media_energy());
       if (!b.steady())
         log_ << "millsim: warning: the power window [" << scene_.power_window_start << ", " << scene_.end_time
-             << "] s is not steady: the media's energy changed by " << 100 * b.energy_change_ratio()
+             << "] s is not steady: the energy of the mill's contents (" << (dem_ ? "media" : "fluid")
+             << ") changed by " << 100 * b.energy_change_ratio()
              << "% of the drive work (more than " << 100 * PowerMeter::Balance::steady_ratio
              << "%); settle longer (mill.start_time) or start the window later (power.window_start)\n";
     }
@@ -161,9 +168,13 @@ private:
   // Without particles (a fluid-only run) the particles' columns are left out.
   bool fluid_only() const { return fluid_ && !scene_.particles; }
 
+  // The drive's torque and power (timeseries_columns has them with the
+  // particles), and the fluid's share of the power when the mill drives it.
   std::vector<io::Column> columns() const
   {
     std::vector<io::Column> list = fluid_only() ? std::vector<io::Column>{{"time", "s"}, {"step", "-"}} : timeseries_columns;
+    if (fluid_only() && power_) list.insert(list.end(), {{"drive_torque", "N·m"}, {"power", "W"}});
+    if (fluid_ && power_) list.push_back({"fluid_power", "W"});
     if (fluid_)
       for (auto& c : FluidRun::columns()) list.push_back(c);
     return list;
@@ -191,6 +202,9 @@ private:
   // this step: `synchronise` (output, checks) or the power window's start.
   void advance(long long step, bool synchronise)
   {
+    // The drive's torque and power over the turning parts, the contacts'
+    // and the fluid's, and the work the contacts absorbed.
+    double torque = 0, power = 0, absorbed = 0;
     if (!fluid_only()) {
       auto timer = timers_.measure("integrate");
       kick_and_drift(world_.particles, scene_.gravity, dt_, half_kick_deferred_);
@@ -215,16 +229,15 @@ private:
       if (!world_.meshes.parts.empty()) {
         // The torque on the agitator, not on the casing (which the media turn
         // the other way).
-        double torque = 0;
         const std::vector<double> torques = dem_->drive_torques();
         for (std::size_t p = 0; p < torques.size(); ++p)
           if (world_.meshes.parts[p].rotation.turns()) torque += torques[p];
+        power += dem_->drive_power();
         // Work into the contacts at the full-step velocities (see
         // half_step_power_correction), only needed inside the window.
-        double absorbed = dem_->absorbed_work();
+        absorbed = dem_->absorbed_work();
         if (power_->window_open((step - 1) * dt_))
           absorbed -= 0.5 * dt_ * dt_ * half_step_power_correction(world_.particles, scene_.gravity);
-        power_->add(step * dt_, dt_, torque, dem_->drive_power(), absorbed);
       }
     } else if (!fluid_only()) {
       clear_forces(world_.particles);
@@ -233,7 +246,11 @@ private:
       auto timer = timers_.measure("fluid");
       const Eigen::Vector3d g(scene_.gravity[0], scene_.gravity[1], scene_.gravity[2]);
       fluid_->advance(step, dt_, g);
+      torque += fluid_->drive_torque();
+      power += fluid_->drive_power();
     }
+    if (power_ && !world_.meshes.parts.empty())
+      power_->add(step * dt_, dt_, torque, power, absorbed, fluid_ ? fluid_->drive_power() : 0.0);
     const bool window_opens = power_ && power_->window_open(step * dt_) && !power_->window_open((step - 1) * dt_);
     if (!fluid_only()) {
       if (synchronise || window_opens || fluid_) {
@@ -249,10 +266,13 @@ private:
     }
   }
 
+  // The energy of the mill's contents: the media's kinetic and potential
+  // energy, and the fluid's kinetic energy (its potential energy is the
+  // same while the chamber runs full).
   double media_energy() const
   {
     const ParticleTotals e = particle_totals(world_.particles, scene_.gravity);
-    return e.translational_kinetic_energy + e.rotational_kinetic_energy + e.potential_energy;
+    return e.translational_kinetic_energy + e.rotational_kinetic_energy + e.potential_energy + (fluid_ ? fluid_->kinetic_energy() : 0.0);
   }
 
   void check_state(long long step)
@@ -301,7 +321,7 @@ private:
       for (double c : spectrum.collisions) total_collisions_ += static_cast<long long>(c);
     }
     results_->write(frame);
-    const PowerMeter::Interval interval = power_ ? power_->take_interval() : PowerMeter::Interval{0, 0};
+    const PowerMeter::Interval interval = power_ ? power_->take_interval() : PowerMeter::Interval{0, 0, 0};
     const double total = totals.translational_kinetic_energy + totals.rotational_kinetic_energy + totals.potential_energy;
     const double n = static_cast<double>(std::max<std::size_t>(1, world_.particles.size()));
     const double contacts = static_cast<double>(pairs.touching_pairs);
@@ -311,6 +331,8 @@ private:
                              totals.momentum[0], totals.momentum[1], totals.momentum[2], totals.max_speed, contacts, 2 * contacts / n,
                              static_cast<double>(walls.wall_contacts), std::max(pairs.max_overlap_ratio, walls.max_overlap_ratio),
                              static_cast<double>(rebuilds), interval.torque, interval.power});
+    if (fluid_only() && power_) row.insert(row.end(), {interval.torque, interval.power});
+    if (fluid_ && power_) row.push_back(interval.fluid_power);
     if (fluid_)
       for (double v : fluid_->row()) row.push_back(v);
     timeseries_->add_row(row);
@@ -318,16 +340,17 @@ private:
     write_summary("running", nullptr);
   }
 
-  // The mesh parts at their angles at time t, with their wear depth.
+  // The mesh parts at their angles at time t, with their wear depth (with media).
   void add_mesh_parts(io::ResultsFrame& frame, double t) const
   {
-    if (world_.meshes.parts.empty() || !dem_) return;
-    const std::vector<double> wear = dem_->wear_depth();
+    if (world_.meshes.parts.empty()) return;
+    const std::vector<double> wear = dem_ ? dem_->wear_depth() : std::vector<double>();
     std::size_t first = 0;
     for (const auto& part : world_.meshes.parts) {
       io::MeshSnapshot snapshot = mesh_snapshot(part.mesh, part.rotation, part.rotation.angle(t));
       const std::size_t n = part.mesh.triangles.size();
-      snapshot.cell_fields.push_back({"wear_depth", "m", 1, std::vector<double>(wear.begin() + first, wear.begin() + first + n), {}, {}});
+      if (dem_)
+        snapshot.cell_fields.push_back({"wear_depth", "m", 1, std::vector<double>(wear.begin() + first, wear.begin() + first + n), {}, {}});
       if (!part.mesh.patch.empty()) snapshot.cell_fields.push_back({"patch", "-", 1, {}, part.mesh.patch, {}});
       first += n;
       frame.meshes.push_back(std::move(snapshot));
@@ -337,12 +360,26 @@ private:
   // Power statistics and wear per part, for summary.json.
   void add_mill_summary(nlohmann::ordered_json& s, const std::string& status) const
   {
-    if (world_.meshes.parts.empty() || !dem_ || !power_) return;
+    if (world_.meshes.parts.empty() || !power_) return;
     s["power_window_s"] = {scene_.power_window_start, scene_.end_time};
     s["power_samples"] = power_->window_samples();
     s["power_W_mean"] = power_->window_power_mean();
     s["power_W_std"] = power_->window_power_std();
     s["torque_Nm_mean"] = power_->window_torque_mean();
+    if (fluid_) {
+      s["power_fluid_W_mean"] = power_->window_fluid_power_mean();
+      s["power_contact_W_mean"] = power_->window_power_mean() - power_->window_fluid_power_mean();
+    }
+    if (status == "completed" && !dem_) {
+      // The fluid's dissipation is not summed, so no balance: only whether
+      // the window is steady (the fluid has stopped spinning up).
+      const PowerMeter::Balance b = power_->balance(media_energy());
+      s["fluid_spin_up"] = {{"drive_work_J", b.drive_work},
+                            {"kinetic_energy_change_J", b.energy_change},
+                            {"kinetic_energy_change_ratio", b.energy_change_ratio()},
+                            {"window_steady", b.steady()}};
+    }
+    if (!dem_) return;
     if (status == "completed") {
       // Drive work = work absorbed by the contacts (dissipated, plus the
       // change of the energy stored in the springs) + change of the media's

@@ -150,7 +150,7 @@ public:
     }
     build_mesh_parts();
     if (r.sections.count("particles")) build_particles();
-    if (r.sections.count("fluid")) scene_.fluid = fluid_settings(r, scene_.domain, scene_.gravity, issues_);
+    if (r.sections.count("fluid")) scene_.fluid = fluid_settings(r, scene_.domain, scene_.mill, scene_.gravity, issues_);
     build_time_step();
     if (!issues_.empty()) throw InputError(issues_.list());
     return std::move(scene_);

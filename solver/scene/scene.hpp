@@ -163,8 +163,9 @@ struct BoxFace {
 };
 
 // The PFEM fluid ([fluid]): its material, the box it fills at t = 0, and
-// how it meets the domain's faces.
+// how it meets the domain's faces; or, with [mill], the chamber it fills.
 struct FluidSettings {
+  bool fills_mill;            // the mill's chamber (region, the faces and the box's options unused)
   bool cross;                 // else Newtonian
   double density;             // kg/m³
   double viscosity;           // Pa·s, μ (Newtonian) or μ0 (Cross)
@@ -182,9 +183,10 @@ struct FluidSettings {
   bool volume_correction;
   bool eulerian;              // every node fixed
   std::optional<BoxFace> inflow_face, outflow_face;
-  double inflow_rate;         // m³/s
+  double inflow_rate;         // m³/s (through a face, or the mill's inlet patch)
   std::string pressure_solver;  // fluid.pressure_solver: "multigrid", "conjugate_gradients" or "cholmod"
-  // U of the time step's estimate: max(|initial_velocity|, √(2·|g|·H)), m/s.
+  // U of the time step's estimate, m/s: max(|initial_velocity|, √(2·|g|·H)),
+  // or in a mill the larger of the discs' rim speed and the inlet's plug speed.
   double speed_scale;
 };
 

@@ -6,8 +6,45 @@
 
 namespace millsim::scene {
 
-FluidSettings fluid_settings(const ResolvedScene& r, const std::optional<Box>& domain, const Vector3& gravity,
-                             SceneIssues& issues)
+namespace {
+
+const double pi = std::acos(-1.0);
+
+// Given in the scene (or by --set), not filled in from the schema's default.
+bool set_in_scene(const ResolvedScene& r, const std::string& path) { return r.has(path) && r.values.at(path).file != "default"; }
+
+// The fluid filling the mill's chamber: no box, no faces; the time step's
+// speed scale from the discs' rims and the inlet's plug.
+void fill_mill(const ResolvedScene& r, const MillSettings& m, FluidSettings& f, SceneIssues& issues)
+{
+  f.fills_mill = true;
+  for (const char* key : {"lower", "upper", "initial_velocity", "wall_condition", "smoothing", "free_surface_distance",
+                          "volume_correction", "eulerian", "inflow.face"})
+    if (set_in_scene(r, std::string("fluid.") + key))
+      issues.fail(std::string("fluid.") + key,
+                  "expected no fluid." + std::string(key) +
+                      " with [mill]: the fluid fills the chamber and runs full, on fixed nodes, no slip on every wall, in through "
+                      "the inlet patch (see docs/mill-fluid.md)");
+  if (r.sections.count("fluid.outflow"))
+    issues.fail("fluid.outflow", "expected no [fluid.outflow] with [mill]: the mill's outlet patch in the lid is always open");
+  if (r.sections.count("fluid.inflow")) f.inflow_rate = r.real("fluid.inflow.rate");
+  const double chamber = pi / 4 * (m.chamber_diameter * m.chamber_diameter - m.shaft_diameter * m.shaft_diameter) * m.chamber_height;
+  // 2e7 nodes need some 40 GB: more is a unit mistake, not a scene.
+  if (chamber / std::pow(f.node_spacing, 3) > 2e7)
+    issues.fail("fluid.node_spacing", "expected at most 2e7 nodes in the chamber, not " +
+                                          format_value(chamber / std::pow(f.node_spacing, 3)) + " (check the units: m)");
+  if (!(f.node_spacing < 0.5 * (m.chamber_diameter - m.disc_diameter)))
+    issues.fail("fluid.node_spacing", "expected less than the gap between the discs and the casing (" +
+                                          format_value(0.5 * (m.chamber_diameter - m.disc_diameter)) + " m)");
+  const double rim = m.agitator.speed_rpm * 2 * pi / 60 * m.disc_diameter / 2;
+  const double plug = f.inflow_rate / (pi / 4 * m.inlet_diameter * m.inlet_diameter);
+  f.speed_scale = std::max(rim, plug);
+}
+
+}  // namespace
+
+FluidSettings fluid_settings(const ResolvedScene& r, const std::optional<Box>& domain, const std::optional<MillSettings>& mill,
+                             const Vector3& gravity, SceneIssues& issues)
 {
   FluidSettings f{};
   f.cross = r.text("fluid.model") == "cross";
@@ -33,7 +70,6 @@ FluidSettings fluid_settings(const ResolvedScene& r, const std::optional<Box>& d
   if (f.cross && r.has("fluid.time_constant")) f.time_constant = r.real("fluid.time_constant");
   f.rate_index = f.cross && r.has("fluid.rate_index") ? r.real("fluid.rate_index") : 1.0;
   f.node_spacing = r.real("fluid.node_spacing");
-  f.region = {r.vector3("fluid.lower"), r.vector3("fluid.upper")};
   f.initial_velocity = r.vector3("fluid.initial_velocity");
   f.slip_walls = r.text("fluid.wall_condition") == "slip";
   f.courant = r.real("fluid.courant");
@@ -44,9 +80,27 @@ FluidSettings fluid_settings(const ResolvedScene& r, const std::optional<Box>& d
   f.pressure_solver = r.text("fluid.pressure_solver");
   f.eulerian = std::get<bool>(r.values.at("fluid.eulerian").value);
   f.inflow_rate = 0;
+  // What the fluid cannot meet yet: each comes with a later issue.
+  if (r.sections.count("particles"))
+    issues.missing("particles", "expected no [particles] with [fluid]: the coupling of beads and fluid is not built yet");
+  for (const char* walls : {"mesh_walls", "plane_walls", "cylinder_walls"})
+    if (!r.table_names(walls).empty())
+      issues.missing(walls, std::string("expected no [") + walls + ".NAME] with [fluid]: the fluid's walls are the faces of [domain] or the mill");
+  if (mill) {
+    fill_mill(r, *mill, f, issues);
+    return f;
+  }
+  for (const char* corner : {"fluid.lower", "fluid.upper"})
+    issues.require(corner, "a corner of the fluid box (m) without [mill]");
+  if (!r.has("fluid.lower") || !r.has("fluid.upper")) return f;
+  f.region = {r.vector3("fluid.lower"), r.vector3("fluid.upper")};
   for (const char* section : {"inflow", "outflow"}) {
     const std::string p = std::string("fluid.") + section;
     if (!r.sections.count(p)) continue;
+    if (!r.has(p + ".face")) {
+      issues.missing(p + ".face", "expected one of x_min, x_max, y_min, y_max, z_min, z_max: the domain face (without [mill])");
+      continue;
+    }
     const std::string& name = r.text(p + ".face");
     const BoxFace face{name[0] - 'x', name.substr(2) == "max"};
     if (!f.eulerian)
@@ -62,7 +116,7 @@ FluidSettings fluid_settings(const ResolvedScene& r, const std::optional<Box>& d
     }
     (section[0] == 'i' ? f.inflow_face : f.outflow_face) = face;
   }
-  if (f.inflow_face) f.inflow_rate = r.real("fluid.inflow.rate");
+  if (r.sections.count("fluid.inflow")) f.inflow_rate = r.real("fluid.inflow.rate");
   if (f.inflow_face && f.outflow_face && f.inflow_face->axis == f.outflow_face->axis &&
       f.inflow_face->upper == f.outflow_face->upper)
     issues.fail("fluid.outflow.face", "expected another face than fluid.inflow.face");
@@ -95,15 +149,6 @@ FluidSettings fluid_settings(const ResolvedScene& r, const std::optional<Box>& d
         break;
       }
   }
-  // What the fluid cannot meet yet: each comes with a later issue.
-  if (r.sections.count("particles"))
-    issues.missing("particles", "expected no [particles] with [fluid]: the coupling of beads and fluid is not built yet");
-  if (r.sections.count("mill")) issues.missing("mill", "expected no [mill] with [fluid]: moving fluid walls are not built yet");
-  for (const char* walls : {"mesh_walls", "plane_walls", "cylinder_walls"})
-    if (!r.table_names(walls).empty())
-      issues.missing(walls,
-                     std::string("expected no [") + walls + ".NAME] with [fluid]: the fluid's walls are the faces of [domain]");
-
   const Vector3& v = f.initial_velocity;
   const Vector3& g = gravity;
   const double g_norm = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
@@ -123,7 +168,9 @@ std::optional<double> fluid_time_step(const ResolvedScene& r, const FluidSetting
           "simulation.time_step",
           "expected a time step of at most " + format_value(limit) + " s, fluid.node_spacing over the fluid's speed scale " +
               format_value(f.speed_scale) +
-              " m/s (free fall over its height, or its initial speed); set simulation.force_time_step = true to run anyway");
+              (f.fills_mill ? " m/s (the discs' rim speed, or the inlet's plug speed)"
+                            : " m/s (free fall over its height, or its initial speed)") +
+              "; set simulation.force_time_step = true to run anyway");
       return std::nullopt;
     }
     return step;

@@ -10,9 +10,10 @@
 
 namespace millsim::scene {
 
-// The settings of [fluid]; problems go to `issues`.
-FluidSettings fluid_settings(const ResolvedScene& r, const std::optional<Box>& domain, const Vector3& gravity,
-                             SceneIssues& issues);
+// The settings of [fluid]: a box of fluid in the domain, or with a mill
+// the fluid that fills its chamber; problems go to `issues`.
+FluidSettings fluid_settings(const ResolvedScene& r, const std::optional<Box>& domain, const std::optional<MillSettings>& mill,
+                             const Vector3& gravity, SceneIssues& issues);
 
 // The fluid's step (paper Sec. 3.2: Lagrangian nodes must not cross an
 // element in one step): simulation.time_step when `given`, or courant·h/U

@@ -67,6 +67,10 @@ KeySpec required_choice(std::string path, std::vector<std::string> choices, std:
 {
   return {std::move(path), ValueKind::Choice, "-", true, false, std::string(), {}, std::move(choices), std::move(description)};
 }
+KeySpec optional_choice(std::string path, std::vector<std::string> choices, std::string description)
+{
+  return {std::move(path), ValueKind::Choice, "-", false, false, std::string(), {}, std::move(choices), std::move(description)};
+}
 KeySpec required_name_pair(std::string path, std::string description)
 {
   return {std::move(path), ValueKind::NamePair, "-", true, false, NamePair{}, {}, {}, std::move(description)};
@@ -136,18 +140,22 @@ const std::vector<SectionSpec>& scene_sections()
        "One component: diameters uniform or Gaussian (truncated to [diameter_min, diameter_max]); "
        "diameter_min = diameter_max gives equal spheres."},
       {"fluid", Presence::Optional, false,
-       "The grinding fluid as PFEM nodes (paper Sec. 3.2): a box of fluid at t = 0, filled with nodes on a cubic "
-       "lattice of spacing `node_spacing`, inside the [domain] box (required), whose six faces are the fluid's walls "
-       "(`wall_condition`). Water (the default: paper Table 1) or the slurry's Cross law (paper Eq. 13, "
-       "`model = \"cross\"`). Without particles the fluid's step is the run's time step: simulation.time_step, "
-       "or derived from `courant` (see docs/pfem.md). Not yet with particles, a mill, STL parts or "
-       "plane and cylinder walls."},
+       "The grinding fluid as PFEM nodes (paper Sec. 3.2). Without [mill]: a box of fluid at t = 0 (`lower`, `upper`), "
+       "filled with nodes on a cubic lattice of spacing `node_spacing`, inside the [domain] box (required), whose six "
+       "faces are the fluid's walls (`wall_condition`). With [mill]: the fluid fills the mill's chamber and runs full, on "
+       "fixed nodes on rings about the axis `node_spacing` apart (docs/mill-fluid.md); the shaft and discs drag it "
+       "(no slip at their speed), the casing holds it (no slip), the inlet patch in the floor takes `[fluid.inflow]`'s "
+       "rate and the outlet patch in the lid is open (p = 0); the fluid's torque on the agitator adds to the drive power. "
+       "Water (the default: paper Table 1) or the slurry's Cross law (paper Eq. 13, `model = \"cross\"`). Without "
+       "particles the fluid's step is the run's time step: simulation.time_step, or derived from `courant` (see "
+       "docs/pfem.md). Not yet with particles, STL parts or plane and cylinder walls."},
       {"fluid.inflow", Presence::Optional, false,
-       "A face of the domain, where the fluid box touches it, through which fluid enters at `rate`: its nodes are held at "
-       "the plug velocity whose P1 flux is the rate (nodes also on a no-slip face at rest). Needs fluid.eulerian = true."},
+       "Fluid entering at `rate`. Without [mill]: through a face of the domain, where the fluid box touches it; its nodes "
+       "are held at the plug velocity whose P1 flux is the rate (nodes also on a no-slip face at rest); needs "
+       "fluid.eulerian = true. With [mill]: through the mill's inlet patch (mill.inlet_diameter), no `face`."},
       {"fluid.outflow", Presence::Optional, false,
        "A face of the domain, where the fluid box touches it, open to the outside: p = 0 and the do-nothing condition "
-       "(zero viscous traction). Needs fluid.eulerian = true."},
+       "(zero viscous traction). Needs fluid.eulerian = true. Not with [mill], whose outlet patch is always open."},
   };
   return sections;
 }
@@ -296,15 +304,17 @@ const std::vector<KeySpec>& scene_keys()
       optional_real("fluid.rate_index", "-", positive(), "Cross only: n (paper Table 1, slurry: 1.331)."),
       required_real("fluid.node_spacing", "m", positive(),
                     "Spacing h of the node lattice; also the length scale of the alpha shape, of remeshing and of the time step."),
-      required_vector3("fluid.lower", "m", "Lower corner of the fluid at t = 0 (inside the domain)."),
-      required_vector3("fluid.upper", "m", "Upper corner of the fluid at t = 0; each side at least one node_spacing long."),
+      optional_vector3("fluid.lower", "m", "Lower corner of the fluid at t = 0 (inside the domain); required without [mill], not with it."),
+      optional_vector3("fluid.upper", "m",
+                       "Upper corner of the fluid at t = 0; each side at least one node_spacing long; required without [mill], not with it."),
       vector3("fluid.initial_velocity", "m/s", {0, 0, 0}, "Velocity every node starts with."),
       choice("fluid.wall_condition", {"no_slip", "slip"},
              "At the faces of [domain]: no_slip (the fluid sticks) or slip (free slip: no flow through the face, no "
              "friction along it, e.g. a symmetry plane). A node that reaches a face takes its condition."),
       real("fluid.courant", "-", 0.2, {0, 1, false, true},
            "Without particles and without simulation.time_step: time step = courant·node_spacing/U, with U the larger "
-           "of |initial_velocity| and the free-fall speed √(2·|g|·H) over the fluid's height H."),
+           "of |initial_velocity| and the free-fall speed √(2·|g|·H) over the fluid's height H; in a mill, the larger of "
+           "the discs' rim speed at mill.speed_rpm and the inlet's plug speed."),
       real("fluid.alpha", "-", 1.3, {1, 3, true, true},
            "Alpha-shape factor: a tetrahedron is fluid when its circumradius is below alpha·h (geometry/alpha_mesh)."),
       real("fluid.smoothing", "-", 0.3, {0, 1, true, true},
@@ -323,7 +333,8 @@ const std::vector<KeySpec>& scene_keys()
       boolean("fluid.eulerian", false,
               "Fix every node in place (Eulerian, with the convective term) instead of moving them with the fluid "
               "(Lagrangian): for a chamber that runs full, with inflow and outflow."),
-      required_choice("fluid.inflow.face", {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"}, "The domain face the fluid enters through."),
+      optional_choice("fluid.inflow.face", {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"},
+                      "The domain face the fluid enters through; required without [mill], not with it (the mill's inlet patch)."),
       required_real("fluid.inflow.rate", "m³/s", positive(), "Volumetric inflow rate (paper Sec. 3.4: 0.24 m³/h = 6.667e-5 m³/s)."),
       required_choice("fluid.outflow.face", {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"}, "The domain face the fluid leaves through."),
       choice("fluid.pressure_solver", {"multigrid", "conjugate_gradients", "cholmod"},

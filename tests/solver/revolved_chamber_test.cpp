@@ -115,7 +115,7 @@ TEST(RevolvedChamber, TheAgitatorTurnsAboutTheChamberAxis)
     ASSERT_GE(r.z(), -1e-12) << a;  // the floor at the base
     // ω·ẑ × (x − base) on the agitator, at rest elsewhere (the inlet closed).
     const Eigen::Vector3d expected = f.agitator[a] ? Eigen::Vector3d(-omega * r.y(), omega * r.x(), 0) : Eigen::Vector3d::Zero();
-    EXPECT_LT((n.velocity[a] - expected).norm(), 1e-12) << a;
+    EXPECT_LT((n.wall_velocity[a] - expected).norm(), 1e-12) << a;
   }
 }
 

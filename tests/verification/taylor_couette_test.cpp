@@ -32,17 +32,19 @@ struct Couette {
 
 // The annulus as a revolved chamber without discs (solver/pfem/revolved_chamber):
 // rings `spacing` apart, the inner cylinder (the shaft) turning at omega
-// (rad/s) about +z, the outer (the casing) at rest, every node fixed. The
-// inner ring's own tetrahedra span the chords of the inner cylinder: solid
-// (inside it), dropped.
-Couette couette(const Fluid& fluid, double omega)
+// (rad/s) about +z, the outer (the casing) at rest, every node fixed, `gap_cells`
+// spacings across the gap (`height` and `spacing` are those of the default).
+// The inner ring's own tetrahedra span the chords of the inner cylinder:
+// solid (inside it), dropped.
+Couette couette(const Fluid& fluid, double omega, int gap_cells = cells)
 {
+  const double h = (outer_radius - inner_radius) / gap_cells;
   RevolvedChamber annulus;
   annulus.casing_radius = outer_radius;
   annulus.shaft_radius = inner_radius;
-  annulus.height = height;
+  annulus.height = layers * h;
   annulus.slip_ends = true;
-  Couette c{chamber_fluid(annulus, spacing), {}};
+  Couette c{chamber_fluid(annulus, h), {}};
   c.domain = chamber_domain(annulus, c.nodes, fluid, 0);
   c.domain->set_agitator_speed(omega);
   return c;
@@ -66,7 +68,7 @@ Torques steady_torques(Couette& c, double dt)
     torques.time += dt;
     if (s % 10) continue;
     torques.inner = d.agitator_torque(g);
-    torques.outer = wall_load(d.nodes(), d.mesh(), d.fluid(), g, c.nodes.casing, Eigen::Vector3d::Zero()).torque.z();
+    torques.outer = d.wall_load(c.nodes.casing, Eigen::Vector3d::Zero(), g).torque.z();
     if (std::abs(torques.inner - before) < 1e-6 * std::abs(torques.inner)) return torques;
     before = torques.inner;
   }
@@ -164,6 +166,57 @@ TEST(TaylorCouette, CrossSlurryTorqueFollowsTheOneDimensionalSolution)
       *std::max_element(rates.viscosity.begin(), rates.viscosity.end()));
   EXPECT_NEAR(-t.inner, expected, 0.02 * expected);
   EXPECT_NEAR(t.outer, -t.inner, 0.01 * expected);
+}
+
+
+// The fluid's angular momentum about the axis, Σ_a ρ·M_a·(x_a × u_a)·ẑ with
+// M_a the lumped volume of node a (the predictor's mass), kg·m²/s.
+double angular_momentum(const FluidDomain& d)
+{
+  const FluidNodes& n = d.nodes();
+  double l = 0;
+  for (const auto& t : d.mesh().tetrahedra) {
+    const auto x = [&](int k) -> const Eigen::Vector3d& { return n.position[static_cast<std::size_t>(t[static_cast<std::size_t>(k)])]; };
+    const double quarter = std::abs((x(1) - x(0)).cross(x(2) - x(0)).dot(x(3) - x(0))) / 24;
+    for (int a : t) l += d.fluid().density * quarter * n.position[static_cast<std::size_t>(a)].cross(n.velocity[static_cast<std::size_t>(a)]).z();
+  }
+  return l;
+}
+
+TEST(TaylorCouette, WaterSpinningUpBalancesTheWallTorquesWithItsAngularMomentum)
+{
+  // Water between the cylinders, 4 cells across the gap, the inner one
+  // ramped to Ω = 40 rad/s over 0.1 s and held: cell Reynolds numbers
+  // ρ·Ω·R1·h/μ up to 2000, where the convection's stabilisation, not the
+  // viscosity, carries the momentum from the wall into the fluid (as for
+  // water in the mill). Over the run, the torques the two walls put on the
+  // fluid must equal the change of its angular momentum (the free-slip
+  // ends carry none): Newton's second law. Bound 6%: the scheme's own
+  // angular-momentum defect, since the stabilisation's stress τ·ρ²·c̄⊗r is
+  // not symmetric and puts a torque c̄ × r into every element (the same run
+  // measured +0.2% at μ = 1 Pa·s, cell Re 0.8; −0.8% at 0.05; −2.6% at
+  // 0.01; −4.3% at water's 1e-3). The wall stress alone puts in less than a
+  // fifth of the change: the momentum terms are what the reaction needs.
+  const Fluid water = Fluid::newtonian(1000.0, 1.0e-3);
+  Couette c = couette(water, 0, 4);
+  FluidDomain& d = *c.domain;
+  const Eigen::Vector3d g = Eigen::Vector3d::Zero();
+  const double dt = 5e-4, ramp = 0.1, omega = 40;
+  double impulse = 0, stress_impulse = 0;  // N·m·s, of the walls on the fluid
+  const double before = angular_momentum(d);
+  for (int s = 1; s <= 400; ++s) {
+    d.set_agitator_speed(omega * std::min(1.0, s * dt / ramp));
+    d.advance(dt, g);
+    impulse -= dt * (d.agitator_torque(g) + d.wall_load(c.nodes.casing, Eigen::Vector3d::Zero(), g).torque.z());
+    stress_impulse -= dt * (wall_load(d.nodes(), d.mesh(), water, g, c.nodes.agitator, Eigen::Vector3d::Zero()).torque.z() +
+                            wall_load(d.nodes(), d.mesh(), water, g, c.nodes.casing, Eigen::Vector3d::Zero()).torque.z());
+  }
+  const double change = angular_momentum(d) - before;
+  std::printf("angular momentum gained %.6g kg·m²/s; walls' angular impulse %.6g (%+.2f%%), of their stress alone %.6g\n", change,
+              impulse, 100 * (impulse / change - 1), stress_impulse);
+  ASSERT_GT(change, 0);
+  EXPECT_NEAR(impulse, change, 0.06 * change);
+  EXPECT_LT(stress_impulse, 0.2 * change);
 }
 
 }  // namespace
