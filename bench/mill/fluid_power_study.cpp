@@ -140,17 +140,7 @@ int main(int argc, char** argv)
           next_report += 0.05 * end;
         }
         const double out = water->outflow_rate();
-        // Viscous dissipation Σ_e V_e·μ_e·γ̇_e² (2μ·D:D = μ·γ̇²), W.
-        double dissipation = 0;
-        {
-          const pfem::ElementRates rates = pfem::element_rates(water->nodes(), water->mesh(), fluid);
-          const auto& x = water->nodes().position;
-          for (std::size_t e = 0; e < water->mesh().tetrahedra.size(); ++e) {
-            const auto& t = water->mesh().tetrahedra[e];
-            const double v = std::abs((x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]).dot(x[t[3]] - x[t[0]])) / 6;
-            dissipation += v * rates.viscosity[e] * rates.shear_rate[e] * rates.shear_rate[e];
-          }
-        }
+        const double dissipation = pfem::viscous_dissipation(water->nodes(), water->mesh(), fluid);  // W
         if (t >= 0.75 * end) window_dissipation += dissipation;
         if (t >= 0.75 * end) {
           window.push_back(power);

@@ -54,6 +54,17 @@ ElementRates element_rates(const FluidNodes& nodes, const geometry::AlphaMesh& m
   return rates;
 }
 
+double viscous_dissipation(const FluidNodes& nodes, const geometry::AlphaMesh& mesh, const Fluid& fluid)
+{
+  double power = 0;
+  for (const auto& t : mesh.tetrahedra) {
+    const P1Tetrahedron element = p1_tetrahedron({nodes.position[node(t[0])], nodes.position[node(t[1])], nodes.position[node(t[2])], nodes.position[node(t[3])]});
+    const double rate = shear_rate_of(velocity_gradient_of(nodes, t, element));
+    power += element.volume * fluid.viscosity_at(rate) * rate * rate;
+  }
+  return power;
+}
+
 void FractionalStep::nodal_pressure_forces(const std::vector<std::array<int, 4>>& tetrahedra, const std::vector<double>& p)
 {
   // ∫N_a ∇p dV of a nodal field p, lumped per node (N for p in Pa).

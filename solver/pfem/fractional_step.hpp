@@ -188,6 +188,11 @@ struct ElementRates {
 };
 ElementRates element_rates(const FluidNodes& nodes, const geometry::AlphaMesh& mesh, const Fluid& fluid);
 
+// The viscous dissipation ∫2μ·D:D dV = Σ_e V_e·μ_e·γ̇_e² of the velocities
+// as they are, W: what a steady, resolved flow turns the drive's power
+// into (the stabilisation dissipates the rest where the mesh is coarse).
+double viscous_dissipation(const FluidNodes& nodes, const geometry::AlphaMesh& mesh, const Fluid& fluid);
+
 // Volumetric flow rate (m³/s) out through the boundary faces with a
 // flagged node (P1: the face's mean velocity times its outward area
 // vector; the faces at the rim of a flagged patch reach its unflagged wall

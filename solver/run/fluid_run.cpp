@@ -97,7 +97,8 @@ std::vector<io::Column> FluidRun::columns()
           {"fluid_x_max", "m"},          {"fluid_y_min", "m"},          {"fluid_y_max", "m"},
           {"fluid_z_min", "m"},          {"fluid_z_max", "m"},          {"fluid_remeshes", "-"},
           {"fluid_step_limit", "s"},     {"fluid_remesh_time", "s"},    {"fluid_assemble_time", "s"},
-          {"fluid_solve_time", "s"},     {"fluid_inflow_rate", "m³/s"}, {"fluid_outflow_rate", "m³/s"}};
+          {"fluid_solve_time", "s"},     {"fluid_inflow_rate", "m³/s"}, {"fluid_outflow_rate", "m³/s"},
+          {"fluid_dissipation", "W"}};
 }
 
 std::vector<double> FluidRun::row() const
@@ -121,7 +122,8 @@ std::vector<double> FluidRun::row() const
           assemble_s_,
           factorise_s_ + solve_s_,
           fluid_.inflow_rate(),
-          fluid_.outflow_rate()};
+          fluid_.outflow_rate(),
+          pfem::viscous_dissipation(fluid_.nodes(), fluid_.mesh(), fluid_.fluid())};
 }
 
 io::PointSet FluidRun::snapshot() const

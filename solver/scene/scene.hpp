@@ -187,6 +187,7 @@ struct FluidSettings {
   std::string pressure_solver;  // fluid.pressure_solver: "multigrid", "conjugate_gradients" or "cholmod"
   // U of the time step's estimate, m/s: max(|initial_velocity|, √(2·|g|·H)),
   // or in a mill the larger of the discs' rim speed and the inlet's plug speed.
+  // NaN when the box is incomplete (reported; no step then).
   double speed_scale;
 };
 

@@ -90,9 +90,12 @@ FluidSettings fluid_settings(const ResolvedScene& r, const std::optional<Box>& d
     fill_mill(r, *mill, f, issues);
     return f;
   }
-  for (const char* corner : {"fluid.lower", "fluid.upper"})
-    issues.require(corner, "a corner of the fluid box (m) without [mill]");
-  if (!r.has("fluid.lower") || !r.has("fluid.upper")) return f;
+  if (!r.has("fluid.lower") || !r.has("fluid.upper")) {
+    issues.missing(r.has("fluid.lower") ? "fluid.upper" : "fluid.lower",
+                   "expected fluid.lower and fluid.upper, the corners of the fluid box (m) without [mill]");
+    f.speed_scale = std::numeric_limits<double>::quiet_NaN();  // unknown: no time step either
+    return f;
+  }
   f.region = {r.vector3("fluid.lower"), r.vector3("fluid.upper")};
   for (const char* section : {"inflow", "outflow"}) {
     const std::string p = std::string("fluid.") + section;
@@ -160,6 +163,7 @@ FluidSettings fluid_settings(const ResolvedScene& r, const std::optional<Box>& d
 
 std::optional<double> fluid_time_step(const ResolvedScene& r, const FluidSettings& f, bool given, SceneIssues& issues)
 {
+  if (std::isnan(f.speed_scale)) return std::nullopt;  // the fluid is incomplete, and that is reported
   const double limit = f.speed_scale > 0 ? f.node_spacing / f.speed_scale : std::numeric_limits<double>::infinity();
   if (given) {
     const double step = r.real("simulation.time_step");

@@ -1,6 +1,7 @@
 // The fluid through the whole path (scene, run, outputs): a water column at
 // rest against the hydrostatic closed form, the outputs ParaView and h5py
-// read, and a forced too-large time step stopped with exit 3.
+// read, a forced too-large time step stopped with exit 3, and the fluid in
+// the mill: the drive's power against the viscous dissipation it becomes.
 
 #include "process.hpp"
 #include "solver/io/hdf5_file.hpp"
@@ -150,6 +151,71 @@ TEST(FluidRun, AForcedTooLargeTimeStepIsStoppedWithTheCause)
   // The output at t = 0 stays complete and readable.
   io::Hdf5Handle results = io::open_hdf5_file((dir / "results.h5").string());
   EXPECT_EQ(io::read_real_dataset(results.id(), "frames/000000/fluid/position").size(), 3 * 6 * 6 * 11u);
+}
+
+
+// The last row of a run's timeseries.csv, by column name (without the unit).
+double last_value(const std::filesystem::path& dir, const std::string& name)
+{
+  std::istringstream table(slurp(dir / "timeseries.csv"));
+  std::string header, line, last;
+  std::getline(table, header);
+  while (std::getline(table, line))
+    if (!line.empty()) last = line;
+  std::istringstream names(header), values(last);
+  std::string n, v;
+  while (std::getline(names, n, ',') && std::getline(values, v, ','))
+    if (n.rfind(name + " [", 0) == 0) return std::stod(v);
+  ADD_FAILURE() << "no column " << name;
+  return 0.0;
+}
+
+std::filesystem::path small_mill_fluid() { return std::filesystem::path(MILLSIM_SOURCE_DIR) / "tests" / "scenes" / "small_mill_fluid.toml"; }
+
+TEST(MillFluidRun, DrivePowerBecomesTheViscousDissipation)
+{
+  // tests/scenes/small_mill_fluid.toml: a viscous fluid stirred by one disc
+  // at 60 rpm, laminar, run to steady state. The first law: the drive's
+  // power (the fluid's torque on the agitator, from the wall reaction,
+  // times ω) equals the viscous dissipation ∫2μD:D dV, within 2%: the
+  // stabilisation's own dissipation at cell Péclet numbers near 1, and the
+  // last of the spin-up (measured: +0.35%).
+  const auto dir = scratch_directory("mill_fluid") / "run";
+  const ProcessResult r = run_millsim({"run", small_mill_fluid().string(), "--out", dir.string(), "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto summary = nlohmann::json::parse(slurp(dir / "summary.json"));
+  const double power = summary.at("power_W_mean").get<double>();
+  const double dissipation = last_value(dir, "fluid_dissipation");
+  EXPECT_GT(power, 0.0);
+  EXPECT_NEAR(power, dissipation, 0.02 * dissipation);
+  EXPECT_TRUE(summary.at("fluid_spin_up").at("window_steady").get<bool>());
+  // All of it is the fluid's: no media.
+  EXPECT_EQ(summary.at("power_fluid_W_mean").get<double>(), power);
+  EXPECT_EQ(summary.at("power_contact_W_mean").get<double>(), 0.0);
+  EXPECT_NEAR(last_value(dir, "fluid_power"), last_value(dir, "power"), 1e-12 * power);
+  // ω = 60 rpm through the whole window (after the ramp): P = T·ω.
+  EXPECT_NEAR(power, summary.at("torque_Nm_mean").get<double>() * 2 * M_PI, 1e-9 * power);
+  // The fixed nodes' chamber does not change its volume.
+  EXPECT_EQ(summary.at("fluid").at("largest_volume_change").get<double>(), 0.0);
+  // The frames hold the fluid and the mill's parts (turned).
+  io::Hdf5Handle results = io::open_hdf5_file((dir / "results.h5").string());
+  EXPECT_GT(io::read_real_dataset(results.id(), "frames/000000/fluid/position").size(), 0u);
+  for (const char* part : {"casing", "shaft", "disc_1"})
+    EXPECT_GT(io::read_real_dataset(results.id(), std::string("frames/000000/meshes/") + part + "/vertices").size(), 0u) << part;
+}
+
+TEST(MillFluidRun, ATimeStepBeyondTheConvectiveLimitIsStopped)
+{
+  // 600 rpm with the step derived for 60 rpm's rim speed (forced): the
+  // fluid moves across its shortest edges in a step; exit 3 with the cause.
+  const auto dir = scratch_directory("mill_fluid_fast") / "run";
+  const ProcessResult r = run_millsim({"run", small_mill_fluid().string(), "--out", dir.string(), "--quiet", "--set",
+                                       "mill.speed_rpm=600", "--set", "simulation.time_step=0.004", "--set",
+                                       "simulation.force_time_step=true"});
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("convective limit"), std::string::npos) << r.err;
+  const auto summary = nlohmann::json::parse(slurp(dir / "summary.json"));
+  EXPECT_EQ(summary["status"], "failed");
 }
 
 }  // namespace

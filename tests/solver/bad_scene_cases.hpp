@@ -49,6 +49,27 @@ inline const std::string valid_fluid_scene =
     "lower = [0.0, 0.0, 0.0]\n"             // 10
     "upper = [0.01, 0.01, 0.01]\n";         // 11
 
+// Water filling a 6 cm slice of the mill with one disc, in through the inlet.
+inline const std::string valid_mill_fluid_scene =
+    "[simulation]\n"                        // 1
+    "end_time = 0.01\n"                     // 2
+    "\n"                                    // 3
+    "[materials.steel]\n"                   // 4
+    "density = 7800.0\n"                    // 5
+    "\n"                                    // 6
+    "[mill]\n"                              // 7
+    "material = \"steel\"\n"                // 8
+    "chamber_height = 0.06\n"               // 9
+    "disc_count = 1\n"                      // 10
+    "speed_rpm = 300.0\n"                   // 11
+    "ramp_time = 0.002\n"                   // 12
+    "\n"                                    // 13
+    "[fluid]\n"                             // 14
+    "node_spacing = 0.01\n"                 // 15
+    "\n"                                    // 16
+    "[fluid.inflow]\n"                      // 17
+    "rate = 6.667e-5\n";                    // 18
+
 struct BadSceneCase {
   std::string name;
   std::string scene;                   // the scene text
@@ -164,6 +185,18 @@ inline std::vector<BadSceneCase> bad_scene_cases()
       {"OutflowThroughAFaceTheFluidDoesNotTouch",
        edit("upper = [0.01, 0.01, 0.01]", "upper = [0.01, 0.01, 0.01]\neulerian = true", valid_fluid_scene) + "\n[fluid.outflow]\nface = \"z_max\"\n", {},
        "fluid.outflow.face", "expected a face the fluid box touches", 15},
+      {"FluidBoxWithoutItsCorners", edit("lower = [0.0, 0.0, 0.0]\nupper = [0.01, 0.01, 0.01]\n", "", valid_fluid_scene), {},
+       "fluid.lower", "the corners of the fluid box (m) without [mill]", 0},
+      {"FluidBoxInTheMill", edit("node_spacing = 0.01\n", "node_spacing = 0.01\nupper = [0.01, 0.01, 0.01]\n", valid_mill_fluid_scene), {},
+       "fluid.upper", "expected no fluid.upper with [mill]: the fluid fills the chamber", 16},
+      {"InflowFaceInTheMill", edit("rate = 6.667e-5\n", "rate = 6.667e-5\nface = \"z_min\"\n", valid_mill_fluid_scene), {},
+       "fluid.inflow.face", "in through the inlet patch", 19},
+      {"OutflowFaceInTheMill", valid_mill_fluid_scene + "\n[fluid.outflow]\nface = \"z_max\"\n", {}, "fluid.outflow",
+       "the mill's outlet patch in the lid is always open", 0},
+      {"MillFluidSpacingWiderThanTheGap", edit("node_spacing = 0.01\n", "node_spacing = 0.02\n", valid_mill_fluid_scene), {},
+       "fluid.node_spacing", "expected less than the gap between the discs and the casing", 15},
+      {"MillFluidTimeStepAboveTheLimit", edit("end_time = 0.01\n", "end_time = 0.01\ntime_step = 0.008\n", valid_mill_fluid_scene), {},
+       "simulation.time_step", "the discs' rim speed", 3},
       {"TomlSyntaxError", edit("count = 8", "count = = 8"), {}, "", "expected valid TOML", 10},
       {"SetOutOfRange", valid_scene, {"simulation.time_step=0"}, "simulation.time_step", "expected a finite number > 0 (s)", 0, true},
       {"SetUnknownKey", valid_scene, {"simulation.timestep=1e-4"}, "simulation.timestep", "did you mean simulation.time_step?", 0, true},

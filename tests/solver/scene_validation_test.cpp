@@ -115,6 +115,17 @@ TEST(SceneValidation, FluidDefaultsToWaterWithTheStepFromTheCourantNumber)
   EXPECT_NEAR(scene.time_step, 0.2 * 0.0025 / std::sqrt(2 * 9.81 * 0.01), 1e-15);
 }
 
+TEST(SceneValidation, MillFluidFillsTheChamberWithTheStepFromTheRimSpeed)
+{
+  const Scene scene = load_scene(write_scene("mill_fluid", testing::valid_mill_fluid_scene).string());
+  ASSERT_TRUE(scene.fluid && scene.mill);
+  EXPECT_TRUE(scene.fluid->fills_mill);
+  EXPECT_EQ(scene.fluid->inflow_rate, 6.667e-5);
+  // courant·h/U with U the rim speed 300 rpm × 2π/60 × 0.06 m (the inlet's
+  // plug, 6.667e-5 m³/s over π·(0.01 m)², is slower); round-off only.
+  EXPECT_NEAR(scene.time_step, 0.2 * 0.01 / (300 * 2 * M_PI / 60 * 0.06), 1e-15);
+}
+
 TEST(SceneValidation, SetOverridesTakeEffect)
 {
   const Scene scene = load_scene(write_scene("overrides", testing::valid_scene).string(),
