@@ -22,6 +22,11 @@ Writes into DIR (default: plots/ in the current directory):
                      frames) over 2a against τ = t·√(g/a), with Martin &
                      Moyce's residual column for an a × 2a column
   fluid_volume.png   fluid runs: volume change against time
+  fluid_sections.png mill fluid runs: fluid speed on the vertical section
+                     through the axis (y = 0) and on horizontal sections at
+                     the bottom and top discs' mid-height, last frame of the
+                     first run with a mill and a fluid (the P1 field cut
+                     exactly on the tetrahedra)
 A plot whose data no run has (e.g. power without a mill) is skipped with a
 note. Needs python3 with numpy, matplotlib and h5py (Debian packages).
 """
@@ -149,8 +154,8 @@ def triangle_data(mesh):
 def plot_wear_maps(runs, out):
     for run in runs:
         frame = last_frame(run)
-        if frame is None or "meshes" not in frame or "casing" not in frame["meshes"]:
-            continue
+        if frame is None or "meshes" not in frame or "wear_depth" not in frame["meshes"].get("casing", {}):
+            continue  # no mill, or no media to wear it
         meshes = frame["meshes"]
         v, t, centre, depth = triangle_data(meshes["casing"])
         rho = np.hypot(centre[:, 0], centre[:, 1])
@@ -184,7 +189,7 @@ def plot_wear_maps(runs, out):
             ax.plot(radius, mean, marker="o", label=name)
         finish(fig, ax, out, "wear_discs.png", "distance from the axis [m]", "mean wear depth, top face [nm]", f"Disc wear against radius, {label(run)}")
         return None
-    return "no run has a mill casing in its frames"
+    return "no run has a worn mill casing in its frames"
 
 
 def plot_bead_speed(runs, out):
@@ -192,7 +197,7 @@ def plot_bead_speed(runs, out):
     drawn = False
     for run in runs:
         frame = last_frame(run)
-        if frame is None or "meshes" not in frame:
+        if frame is None or "meshes" not in frame or "particles" not in frame:
             continue
         discs = [frame["meshes"][n]["vertices"][()] for n in frame["meshes"] if n.startswith("disc_")]
         if not discs:
@@ -224,14 +229,15 @@ MARTIN_MOYCE_TAU = [0.56, 0.77, 0.93, 1.08, 1.28, 1.46, 1.66, 1.84, 2.00]
 MARTIN_MOYCE_H = [0.94, 0.89, 0.83, 0.78, 0.72, 0.67, 0.61, 0.56, 0.50]
 
 
-def fluid_runs(runs):
-    """(run, summary's fluid block, timeseries) of the runs with a fluid."""
+def fluid_runs(runs, in_mill=False):
+    """(run, summary's fluid block, timeseries) of the runs with a fluid: a
+    box of fluid, or (in_mill) the fluid filling a mill."""
     found = []
     for run in runs:
         with open(os.path.join(run, "summary.json")) as f:
-            fluid = json.load(f).get("fluid")
-        if fluid:
-            found.append((run, fluid, read_csv(os.path.join(run, "timeseries.csv"))))
+            summary = json.load(f)
+        if summary.get("fluid") and ("power_window_s" in summary) == in_mill:
+            found.append((run, summary["fluid"], read_csv(os.path.join(run, "timeseries.csv"))))
     return found
 
 
@@ -300,7 +306,7 @@ def plot_residual_column(runs, out):
 
 
 def plot_fluid_volume(runs, out):
-    found = fluid_runs(runs)
+    found = fluid_runs(runs) + fluid_runs(runs, in_mill=True)
     if not found:
         return "no run has a fluid"
     fig, ax = plt.subplots(figsize=(7, 4))
@@ -309,6 +315,79 @@ def plot_fluid_volume(runs, out):
     ax.axhline(-0.5, color="grey", linestyle=":", label="±0.5% (issue bound)")
     ax.axhline(0.5, color="grey", linestyle=":")
     finish(fig, ax, out, "fluid_volume.png", "time [s]", "fluid volume change [%]", "Fluid volume against its initial value")
+
+
+def plane_section(x, tetrahedra, values, normal, offset):
+    """The P1 field `values` (per node) cut by the plane normal·x = offset on
+    the tetrahedra: (points (k, 3), values (k,), triangles (m, 3))."""
+    d = x @ normal - offset
+    dt = d[tetrahedra]
+    positive = dt > 0
+    count = positive.sum(axis=1)
+    points, cut_values, triangles = [], [], []
+    for t, n in zip(tetrahedra[(count > 0) & (count < 4)], count[(count > 0) & (count < 4)]):
+        up = [a for a in t if d[a] > 0]
+        down = [a for a in t if d[a] <= 0]
+        def crossing(a, b):
+            w = d[a] / (d[a] - d[b])
+            return x[a] + w * (x[b] - x[a]), values[a] + w * (values[b] - values[a])
+        if n == 1 or n == 3:
+            single, others = (up[0], down) if n == 1 else (down[0], up)
+            cut = [crossing(single, o) for o in others]
+        else:  # a quadrilateral, in order around it
+            cut = [crossing(up[0], down[0]), crossing(up[0], down[1]), crossing(up[1], down[1]), crossing(up[1], down[0])]
+        first = len(points)
+        for p, v in cut:
+            points.append(p)
+            cut_values.append(v)
+        triangles.append([first, first + 1, first + 2])
+        if len(cut) == 4:
+            triangles.append([first, first + 2, first + 3])
+    return np.array(points).reshape(-1, 3), np.array(cut_values), np.array(triangles, dtype=int).reshape(-1, 3)
+
+
+def plot_fluid_sections(runs, out):
+    import tomllib
+    import matplotlib.tri as mtri
+    found = fluid_runs(runs, in_mill=True)
+    if not found:
+        return "no run has a fluid in a mill"
+    run = found[0][0]
+    frames = frame_files(run)
+    if not frames:
+        return f"{run} has no frames"
+    with open(os.path.join(run, "scene.toml"), "rb") as f:
+        mill = tomllib.load(f)["mill"]
+    with h5py.File(frames[-1], "r") as frame:
+        x = frame["fluid/position"][()]
+        tetrahedra = frame["fluid/tetrahedra"][()].astype(int)
+        speed = np.linalg.norm(frame["fluid/velocity"][()], axis=1)
+        time = frame.attrs.get("time", None)
+    base = np.array(mill.get("base_center", [0.0, 0.0, 0.0]))
+    x = x - base
+    mid = [mill["bottom_clearance"] + k * mill["disc_spacing"] + mill["disc_thickness"] / 2
+           for k in sorted({0, mill["disc_count"] - 1})]
+    top = speed.max() if speed.size else 1.0
+    tall = mill["chamber_height"] / mill["chamber_diameter"]  # the vertical section's aspect
+    fig, axes = plt.subplots(1, 1 + len(mid), figsize=(4.5 + 4.5 * len(mid), 3 + 4 * min(tall, 2.5)), layout="constrained")
+    sections = [("vertical section y = 0", np.array([0.0, 1.0, 0.0]), 0.0, (0, 2), "x [m]", "z [m]")]
+    sections += [(f"z = {z * 1000:.0f} mm (disc {k} mid-height)", np.array([0.0, 0.0, 1.0]), z, (0, 1), "x [m]", "y [m]")
+                 for k, z in zip(sorted({1, mill["disc_count"]}), mid)]
+    for ax, (title, normal, offset, (i, j), xl, yl) in zip(np.atleast_1d(axes), sections):
+        points, values, triangles = plane_section(x, tetrahedra, speed, normal, offset)
+        if len(triangles) == 0:
+            ax.set_title(title + ": no fluid")
+            continue
+        shading = ax.tripcolor(mtri.Triangulation(points[:, i], points[:, j], triangles), values, shading="gouraud",
+                               cmap="viridis", vmin=0, vmax=top)
+        ax.set_aspect("equal")
+        ax.set_title(title, fontsize=9)
+        ax.set_xlabel(xl)
+        ax.set_ylabel(yl)
+    fig.colorbar(shading, ax=np.atleast_1d(axes).tolist(), label="fluid speed [m/s]", shrink=0.8)
+    when = f" at t = {float(np.ravel(time)[0]):.3g} s" if time is not None else ""
+    fig.suptitle(f"{label(run)}: fluid speed{when}")
+    fig.savefig(os.path.join(out, "fluid_sections.png"), dpi=120)
 
 
 def main():
@@ -324,7 +403,8 @@ def main():
     os.makedirs(args.out, exist_ok=True)
     for name, make in (("power", plot_power), ("spectrum", plot_spectrum), ("wear per part", plot_wear_parts),
                        ("wear maps", plot_wear_maps), ("bead speed", plot_bead_speed), ("surge front", plot_surge_front),
-                       ("residual column", plot_residual_column), ("fluid volume", plot_fluid_volume)):
+                       ("residual column", plot_residual_column), ("fluid volume", plot_fluid_volume),
+                       ("fluid sections", plot_fluid_sections)):
         skipped = make(args.runs, args.out)
         plt.close("all")
         if skipped:

@@ -159,7 +159,8 @@ public:
              << "] s is not steady: the energy of the mill's contents (" << (dem_ ? "media" : "fluid")
              << ") changed by " << 100 * b.energy_change_ratio()
              << "% of the drive work (more than " << 100 * PowerMeter::Balance::steady_ratio
-             << "%); settle longer (mill.start_time) or start the window later (power.window_start)\n";
+             << (dem_ ? "%); settle longer (mill.start_time) or start the window later (power.window_start)\n"
+                      : "%); run longer (simulation.end_time) or start the window later (power.window_start)\n");
     }
     return {total_steps_, total_steps_ * dt_, wall_time()};
   }
