@@ -67,6 +67,13 @@ void FluidRun::advance(long long step, double dt, const Eigen::Vector3d& gravity
   kinetic_energy_ = report.kinetic_energy;
   volume_correction_ += report.volume_correction;
   max_speed_ = report.step.max_speed;
+  if (agitator_) {
+    double wall = 0;
+    const pfem::FluidNodes& nodes = fluid_.nodes();
+    for (std::size_t a = 0; a < nodes.size(); ++a)
+      if (nodes.wall[a]) wall = std::max(wall, nodes.wall_velocity[a].norm());
+    if (wall > 0) largest_speed_ratio_ = std::max(largest_speed_ratio_, max_speed_ / wall);
+  }
   limit_ = report.step.convective_limit_s;
   largest_volume_change_ = std::max(largest_volume_change_, std::abs(report.volume / initial_volume_ - 1));
   // The next step would move a node across its tetrahedron's shortest
@@ -169,6 +176,7 @@ void FluidRun::add_summary(nlohmann::ordered_json& s) const
       {"volume_correction_m3", volume_correction_},
       {"initial_extent_m", initial_extent_},
       {"kinetic_energy_J", kinetic_energy_},
+      {"largest_speed_over_wall_speed", largest_speed_ratio_},
       {"times_s",
        {{"remesh", remesh_s_}, {"assemble", assemble_s_}, {"factorise", factorise_s_}, {"solve", solve_s_}, {"wall_load", wall_load_s_}}}};
 }
@@ -178,6 +186,17 @@ std::string FluidRun::setup_line(double dt) const
   char line[512];
   std::snprintf(line, sizeof line, "millsim: fluid (%s) of %zu nodes, %zu tetrahedra, %.6g m³; time step %.4g s\n",
                 model_.c_str(), fluid_.nodes().size(), fluid_.mesh().tetrahedra.size(), initial_volume_, dt);
+  return line;
+}
+
+std::string FluidRun::overshoot_line() const
+{
+  if (largest_speed_ratio_ <= overshoot_warning) return "";
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "millsim: warning: the fluid ran %.2f times as fast as its fastest wall: the mesh is too coarse for the flow "
+                "(the convection's dispersion), and the power is the mesh's; refine fluid.node_spacing\n",
+                largest_speed_ratio_);
   return line;
 }
 

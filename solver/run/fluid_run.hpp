@@ -39,6 +39,12 @@ public:
   io::PointSet snapshot() const;
   void add_summary(nlohmann::ordered_json& summary) const;
   std::string setup_line(double dt) const;  // what was built, for the log
+  // A line for the log when the run's fluid was faster than its fastest
+  // wall by more than overshoot_warning (a fluid driven by its walls stays
+  // near their speed: faster is the convection's dispersion on a mesh too
+  // coarse for the flow); empty otherwise.
+  std::string overshoot_line() const;
+  static constexpr double overshoot_warning = 1.2;
 
 private:
   pfem::FluidDomain& fluid_;
@@ -52,6 +58,7 @@ private:
   double max_speed_ = 0;              // m/s, after the last step
   double limit_ = 0;                  // s, the convective limit for the next step (0: none yet)
   double drive_torque_ = 0, drive_power_ = 0;
+  double largest_speed_ratio_ = 0;  // of the fluid's fastest node to the fastest wall node, over the steps
   double remesh_s_ = 0, assemble_s_ = 0, factorise_s_ = 0, solve_s_ = 0, wall_load_s_ = 0;
   double volume_correction_ = 0;  // m³, added by the volume correction so far
 };

@@ -152,6 +152,7 @@ public:
     progress.finish(total_steps_ * dt_, total_steps_);
     write_summary("completed", nullptr);
     if (options_.show_progress) timers_.print_table(log_, wall_time());
+    if (fluid_) log_ << fluid_->overshoot_line();
     if (power_ && !world_.meshes.parts.empty()) {
       const PowerMeter::Balance b = power_->balance(media_energy());
       if (!b.steady())

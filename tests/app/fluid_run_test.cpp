@@ -195,6 +195,10 @@ TEST(MillFluidRun, DrivePowerBecomesTheViscousDissipation)
   EXPECT_NEAR(last_value(dir, "fluid_power"), last_value(dir, "power"), 1e-12 * power);
   // ω = 60 rpm through the whole window (after the ramp): P = T·ω.
   EXPECT_NEAR(power, summary.at("torque_Nm_mean").get<double>() * 2 * M_PI, 1e-9 * power);
+  // A resolved flow driven by its walls is nowhere faster than they are
+  // (the overshoot warning's premise); the wall nodes themselves make it 1.
+  EXPECT_LE(summary.at("fluid").at("largest_speed_over_wall_speed").get<double>(), 1.0 + 1e-12);
+  EXPECT_EQ(r.err.find("times as fast as its fastest wall"), std::string::npos) << r.err;
   // The fixed nodes' chamber does not change its volume.
   EXPECT_EQ(summary.at("fluid").at("largest_volume_change").get<double>(), 0.0);
   // The frames hold the fluid and the mill's parts (turned).
