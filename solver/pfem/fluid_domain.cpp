@@ -65,6 +65,8 @@ FluidDomain::FluidDomain(FluidNodes nodes, std::vector<double> spacing, Fluid fl
   if (!(settings_.free_surface_distance >= 0))
     throw std::invalid_argument("FluidDomain: free_surface_distance must be at least 0, not " + std::to_string(settings_.free_surface_distance));
   step_.set_free_surface_distance(settings_.free_surface_distance);
+  if (settings_.balance_outflow && (!eulerian_ || !settings_.outflow || settings_.volume_correction))
+    throw std::invalid_argument("FluidDomain: balance_outflow needs fixed nodes and an outflow, and no volume correction");
   if (settings_.agitator) {
     FluidAgitator& agitator = *settings_.agitator;
     if (agitator.nodes.size() != nodes_.size())
@@ -479,6 +481,8 @@ FluidDomainReport FluidDomain::advance(double dt, const Eigen::Vector3d& gravity
   FluidDomainReport report;
   if (settings_.volume_correction)
     step_.set_volume_rate_target((target_volume_ - volume()) / (settings_.volume_relaxation * dt));
+  else if (settings_.balance_outflow)
+    step_.set_volume_rate_target(0.0, true);
   report.step = step_.advance(nodes_, mesh_, fluid_, gravity, dt);
   report.volume_correction = report.step.volume_correction_rate * dt;
   keep_off_walls();

@@ -111,6 +111,13 @@ struct FluidDomainSettings {
   // continuity equations and with them much of the volume).
   double free_surface_distance = 0;
   std::optional<FluidSection> inflow, outflow;
+  // A full chamber on fixed nodes: each step, one normal velocity common to
+  // the outflow's nodes makes the flux out of the boundary zero, so that
+  // the outflow is the inflow. The outflow's nodes hold p = 0 and have no
+  // continuity equations; without this their flux is what momentum alone
+  // gives them (docs/mill-fluid.md). What it changed is reported as the
+  // step's volume correction.
+  bool balance_outflow = false;
   std::optional<FluidAgitator> agitator;
   LinearSolver pressure_solver = LinearSolver::multigrid;
 };

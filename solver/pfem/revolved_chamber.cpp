@@ -127,8 +127,10 @@ std::unique_ptr<FluidDomain> chamber_domain(const RevolvedChamber& c, const Cham
   // The patches as chamber_fluid flags them: the floor's and the lid's
   // nodes closer to the patch centre than its radius.
   if (inflow_rate > 0) settings.inflow = FluidSection{c.base + Eigen::Vector3d(c.patch_centre, 0, 0), Eigen::Vector3d::UnitZ(), inflow_rate, c.inlet_radius};
-  if (c.outlet_radius > 0)
+  if (c.outlet_radius > 0) {
     settings.outflow = FluidSection{c.base + Eigen::Vector3d(-c.patch_centre, 0, c.height), -Eigen::Vector3d::UnitZ(), 0, c.outlet_radius};
+    settings.balance_outflow = true;  // the chamber runs full
+  }
   return std::make_unique<FluidDomain>(nodes.nodes, std::vector<double>(nodes.nodes.size(), nodes.spacing), fluid, std::move(settings));
 }
 

@@ -208,6 +208,23 @@ TEST(MillFluidRun, DrivePowerBecomesTheViscousDissipation)
     EXPECT_GT(io::read_real_dataset(results.id(), std::string("frames/000000/meshes/") + part + "/vertices").size(), 0u) << part;
 }
 
+TEST(MillFluidRun, TheOutletPassesTheInflow)
+{
+  // The same chamber with the paper's 0.24 m³/h through the inlet: the
+  // chamber runs full on fixed nodes, so what comes in must go out; the
+  // outlet's balance (FluidDomainSettings::balance_outflow) holds it to
+  // round-off every step, and the volume does not change.
+  const auto dir = scratch_directory("mill_fluid_inflow") / "run";
+  const ProcessResult r = run_millsim({"run", small_mill_fluid().string(), "--out", dir.string(), "--quiet", "--set",
+                                       "fluid.inflow.rate=6.667e-5", "--set", "simulation.end_time=0.2", "--set",
+                                       "power.window_start=0.1"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const double rate = 6.667e-5;
+  EXPECT_NEAR(last_value(dir, "fluid_inflow_rate"), rate, 1e-9 * rate);  // the plug is scaled to its P1 flux
+  EXPECT_NEAR(last_value(dir, "fluid_outflow_rate"), rate, 1e-9 * rate);
+  EXPECT_EQ(last_value(dir, "fluid_volume_change"), 0.0);
+}
+
 TEST(MillFluidRun, ATimeStepBeyondTheConvectiveLimitIsStopped)
 {
   // 600 rpm with the step derived for 60 rpm's rim speed (forced): the
