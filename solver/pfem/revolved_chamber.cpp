@@ -109,13 +109,7 @@ ChamberFluid chamber_fluid(const RevolvedChamber& c, double spacing)
         n.wall.push_back(agitator || (static_wall && !outlet));
         n.wall_velocity.push_back(Eigen::Vector3d::Zero());
         n.fixed.push_back(1);
-        // An outlet node flows out along the lid's normal only (the opening
-        // of a pipe: no tangential velocity), as a node on two slip planes
-        // slides along their common line: planes x and y meet along z.
-        // Left free, the outlet's nodes took up the swirl above the top disc
-        // and ran at 1.8 times the rim speed.
-        n.slip_normal.push_back(outlet ? Eigen::Vector3d::UnitX() : slip);
-        n.second_slip_normal.push_back(outlet ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::Zero());
+        n.slip_normal.push_back(slip);
         n.outflow.push_back(outlet);
         fluid.agitator.push_back(agitator);
         fluid.casing.push_back(static_wall && !inlet && !outlet);

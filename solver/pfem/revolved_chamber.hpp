@@ -38,9 +38,7 @@ struct RevolvedChamber {
   // Circular patches as the HIG5's (geometry/hig5_mill): the inlet in the
   // floor centred at x = +patch_centre from the axis, the outlet in the lid
   // at x = −patch_centre (radius 0: none). Outlet nodes hold p = 0 with the
-  // do-nothing condition (FractionalStep's outflow) and flow out along the
-  // lid's normal only (no tangential velocity: two slip planes, x and y,
-  // through each); inlet nodes are walls
+  // do-nothing condition (FractionalStep's outflow); inlet nodes are walls
   // whose velocity the domain's inflow prescribes (chamber_domain).
   double patch_centre = 0, inlet_radius = 0, outlet_radius = 0;  // m
 };

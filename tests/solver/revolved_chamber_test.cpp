@@ -49,8 +49,6 @@ TEST(RevolvedChamber, NodesLieInTheFluidAndOnTheirWalls)
     }
     if (f.nodes.outflow[a]) {
       EXPECT_LT(std::hypot(x.x() + c.patch_centre, x.y()), c.outlet_radius) << a;
-      // Out along the lid's normal only: two slip planes meeting along z.
-      EXPECT_EQ(f.nodes.slip_normal[a].cross(f.nodes.second_slip_normal[a]), Eigen::Vector3d::UnitZ()) << a;
     }
     EXPECT_EQ(f.nodes.wall[a] != 0, f.agitator[a] || f.casing[a] || f.inlet[a]) << a;  // outlet nodes are open
     EXPECT_TRUE(f.nodes.fixed[a]);
