@@ -23,6 +23,22 @@ std::filesystem::path fluid_column_scene()
   return std::filesystem::path(MILLSIM_SOURCE_DIR) / "tests" / "scenes" / "fluid_column.toml";
 }
 
+// The last row of a run's timeseries.csv, by column name (without the unit).
+double last_value(const std::filesystem::path& dir, const std::string& name)
+{
+  std::istringstream table(slurp(dir / "timeseries.csv"));
+  std::string header, line, last;
+  std::getline(table, header);
+  while (std::getline(table, line))
+    if (!line.empty()) last = line;
+  std::istringstream names(header), values(last);
+  std::string n, v;
+  while (std::getline(names, n, ',') && std::getline(values, v, ','))
+    if (n.rfind(name + " [", 0) == 0) return std::stod(v);
+  ADD_FAILURE() << "no column " << name;
+  return 0.0;
+}
+
 TEST(FluidRun, ColumnAtRestIsHydrostaticInTheOutputs)
 {
   const auto dir = scratch_directory("fluid_column") / "run";
@@ -108,23 +124,10 @@ TEST(FluidRun, DuctDeliversItsInflowAtTheOutlet)
   const auto scene = std::filesystem::path(MILLSIM_SOURCE_DIR) / "tests" / "scenes" / "duct_flow.toml";
   const ProcessResult r = run_millsim({"run", scene.string(), "--out", dir.string(), "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  std::istringstream table(slurp(dir / "timeseries.csv"));
-  std::string header, line, last;
-  std::getline(table, header);
-  while (std::getline(table, line))
-    if (!line.empty()) last = line;
-  const auto column = [&](const std::string& name) {
-    std::istringstream names(header), values(last);
-    std::string n, v;
-    while (std::getline(names, n, ',') && std::getline(values, v, ','))
-      if (n.rfind(name + " [", 0) == 0) return std::stod(v);
-    ADD_FAILURE() << "no column " << name;
-    return 0.0;
-  };
   const double rate = 1.6e-8;
-  EXPECT_NEAR(column("fluid_inflow_rate"), rate, 1e-9 * rate);   // the plug is scaled to its P1 flux: round-off
-  EXPECT_NEAR(column("fluid_outflow_rate"), rate, 0.01 * rate);  // the 1% at steady state
-  EXPECT_EQ(column("fluid_volume_change"), 0.0) << "fixed nodes: the mesh and its volume do not change";
+  EXPECT_NEAR(last_value(dir, "fluid_inflow_rate"), rate, 1e-9 * rate);   // the plug is scaled to its P1 flux: round-off
+  EXPECT_NEAR(last_value(dir, "fluid_outflow_rate"), rate, 0.01 * rate);  // the 1% at steady state
+  EXPECT_EQ(last_value(dir, "fluid_volume_change"), 0.0) << "fixed nodes: the mesh and its volume do not change";
 }
 
 TEST(FluidRun, AForcedTooLargeTimeStepIsStoppedWithTheCause)
@@ -153,22 +156,6 @@ TEST(FluidRun, AForcedTooLargeTimeStepIsStoppedWithTheCause)
   EXPECT_EQ(io::read_real_dataset(results.id(), "frames/000000/fluid/position").size(), 3 * 6 * 6 * 11u);
 }
 
-
-// The last row of a run's timeseries.csv, by column name (without the unit).
-double last_value(const std::filesystem::path& dir, const std::string& name)
-{
-  std::istringstream table(slurp(dir / "timeseries.csv"));
-  std::string header, line, last;
-  std::getline(table, header);
-  while (std::getline(table, line))
-    if (!line.empty()) last = line;
-  std::istringstream names(header), values(last);
-  std::string n, v;
-  while (std::getline(names, n, ',') && std::getline(values, v, ','))
-    if (n.rfind(name + " [", 0) == 0) return std::stod(v);
-  ADD_FAILURE() << "no column " << name;
-  return 0.0;
-}
 
 std::filesystem::path small_mill_fluid() { return std::filesystem::path(MILLSIM_SOURCE_DIR) / "tests" / "scenes" / "small_mill_fluid.toml"; }
 
@@ -221,7 +208,7 @@ TEST(MillFluidRun, TheOutletPassesTheInflow)
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const double rate = 6.667e-5;
   EXPECT_NEAR(last_value(dir, "fluid_inflow_rate"), rate, 1e-9 * rate);  // the plug is scaled to its P1 flux
-  EXPECT_NEAR(last_value(dir, "fluid_outflow_rate"), rate, 1e-9 * rate);
+  EXPECT_NEAR(last_value(dir, "fluid_outflow_rate"), rate, 1e-9 * rate);  // balanced every step: round-off
   EXPECT_EQ(last_value(dir, "fluid_volume_change"), 0.0);
 }
 
