@@ -4,16 +4,20 @@
 // against T = t·√(2g/a). Plane flow: a slab three nodes thick between
 // free-slip planes. The time step adapts: min(1 ms, half the convective
 // limit). The time origin is the release (T = 0 when the column
-// starts from rest with its hydrostatic pressure); no shift is applied.
+// starts from rest with its hydrostatic pressure); --time-shift DT adds
+// columns that compare the run's Z at T − DT with the experiment's at T,
+// and its column height at τ − DT/√2 (VALIDATION.md §5: the experiment's
+// origin is uncertain, studies shift by 0.1–0.2).
 //
-// Usage: dam_break_study [CELLS] [--volume-correction] [--held-surface] [--layers N] [--height-csv FILE]
+// Usage: dam_break_study [CELLS] [--volume-correction] [--held-surface] [--layers N] [--no-slip-floor] [--time-shift DT] [--height-csv FILE]
 // CELLS: nodes across the column width (default 10); --volume-correction
 // holds the volume (FluidDomainSettings); --held-surface holds p = 0 at the
 // free-surface nodes instead of the scene's weak condition
 // (fluid.free_surface_distance 0.5); --layers: node layers across the slab
-// (default 3); --height-csv writes the residual column's height against
-// Martin & Moyce's to FILE.
-// Prints a CSV table: T, Z, Martin & Moyce's Z, relative error, and a
+// (default 3); --no-slip-floor makes the floor a no-slip wall; --height-csv
+// writes the residual column's height against Martin & Moyce's to FILE.
+// Prints a CSV table: T, Z, Martin & Moyce's Z, relative error (and the
+// shifted Z and its error with --time-shift), and a
 // summary line with steps, meshes, merged nodes and the volume change.
 
 #include "solver/pfem/fluid_box.hpp"
@@ -32,13 +36,15 @@ struct DamBreak {
   bool volume_correction;  // FluidDomainSettings::volume_correction
   bool held_surface;       // FluidDomainSettings::free_surface_distance = 0
   int layers;              // across the slab
+  double time_shift;       // ΔT, in units of T: the run's Z(T − ΔT) is compared with the experiment's Z(T)
+  bool no_slip_floor;      // the floor z = 0 no slip, the other faces free slip
 };
 
 // The column's nodes, spacing h = a/cells, three layers y = 0, h, 2h (or
 // `layers`), in the box [0, 5a] × [0, 2h] × [0, 3a] whose faces are free-slip walls, as
 // scenes/verify/dam_break.toml builds it: the floor and the back wall
-// (the experiment's boundary layers are far thinner than a cell; no slip
-// at this resolution would drag the whole one-cell-thick surge tongue)
+// (the experiment's boundary layers are far thinner than a cell;
+// --no-slip-floor makes the floor no slip, docs/pfem.md compares the two)
 // and the planes y = 0 and 2h that make the flow plane. A node that
 // reaches a face is kept on it (FluidWallPlane). Interior nodes are
 // smoothed as the scene's are.
@@ -53,6 +59,7 @@ FluidDomain dam_break_water(const DamBreak& setup)
   settings.free_surface_distance = setup.held_surface ? 0.0 : 0.5;  // the scene's default (fluid.free_surface_distance)
   const Eigen::Vector3d upper(5 * a, width, 3 * a);
   settings.walls = box_walls(Eigen::Vector3d::Zero(), upper, true);
+  settings.walls[4].slip = !setup.no_slip_floor;  // box_walls: x, y, z, lower face first
   const std::size_t count = nodes.size();
   return FluidDomain(std::move(nodes), std::vector<double>(count, h), Fluid::newtonian(1000.0, 1.052e-3), settings);
 }
@@ -109,6 +116,7 @@ FrontHistory run_dam_break(const DamBreak& setup, double end_time)
 // The value of `series` (one entry per history.time) at time t, linear in between.
 double value_at(const FrontHistory& history, const std::vector<double>& series, double t)
 {
+  if (t <= 0) return series.front();  // before the release: at rest
   for (std::size_t s = 1; s < history.time.size(); ++s)
     if (history.time[s] >= t) {
       const double w = (t - history.time[s - 1]) / (history.time[s] - history.time[s - 1]);
@@ -123,7 +131,7 @@ double value_at(const FrontHistory& history, const std::vector<double>& series, 
 int main(int argc, char** argv)
 {
   using namespace millsim::pfem;
-  DamBreak setup{0.05715, 10, false, false, 3};
+  DamBreak setup{0.05715, 10, false, false, 3, 0.0, false};
   std::string height_csv;
   bool good = true;
   for (int k = 1; k < argc && good; ++k) {
@@ -134,6 +142,10 @@ int main(int argc, char** argv)
       setup.held_surface = true;
     else if (arg == "--height-csv" && k + 1 < argc)
       height_csv = argv[++k];
+    else if (arg == "--no-slip-floor")
+      setup.no_slip_floor = true;
+    else if (arg == "--time-shift" && k + 1 < argc)
+      good = std::isfinite(setup.time_shift = std::atof(argv[++k]));
     else if (arg == "--layers" && k + 1 < argc)
       good = (setup.layers = std::atoi(argv[++k])) >= 2;
     else if (k == 1)
@@ -143,7 +155,7 @@ int main(int argc, char** argv)
   }
   if (!good) {
     std::fprintf(stderr,
-                 "usage: dam_break_study [CELLS] [--volume-correction] [--held-surface] [--layers N] [--height-csv FILE]   (CELLS: "
+                 "usage: dam_break_study [CELLS] [--volume-correction] [--held-surface] [--layers N] [--no-slip-floor] [--time-shift DT] [--height-csv FILE]   (CELLS: "
                  "an integer of at least 2, default 10; N: at least 2, default 3)\n");
     return 2;
   }
@@ -152,10 +164,17 @@ int main(int argc, char** argv)
   const std::vector<double> T{0.41, 0.84, 1.19, 1.43, 1.63, 1.82, 1.97, 2.20, 2.32, 2.50, 2.64, 2.82, 2.96};
   const std::vector<double> Z{1.11, 1.22, 1.44, 1.67, 1.89, 2.11, 2.33, 2.56, 2.78, 3.00, 3.22, 3.44, 3.67};
   const FrontHistory history = run_dam_break(setup, T.back() / scale);
-  std::printf("T,Z,Z_martin_moyce,relative_error\n");
+  // With a shift, two more columns: the run's Z at T − ΔT and its error.
+  const bool shifted = setup.time_shift != 0;
+  std::printf("T,Z,Z_martin_moyce,relative_error%s\n", shifted ? ",Z_shifted,relative_error_shifted" : "");
   for (std::size_t q = 0; q < T.size(); ++q) {
     const double z = value_at(history, history.front, T[q] / scale) / setup.a;
-    std::printf("%.2f,%.4f,%.2f,%.4f\n", T[q], z, Z[q], z / Z[q] - 1);
+    std::printf("%.2f,%.4f,%.2f,%.4f", T[q], z, Z[q], z / Z[q] - 1);
+    if (shifted) {
+      const double z_shifted = value_at(history, history.front, (T[q] - setup.time_shift) / scale) / setup.a;
+      std::printf(",%.4f,%.4f", z_shifted, z_shifted / Z[q] - 1);
+    }
+    std::printf("\n");
   }
   if (!height_csv.empty()) {
     // The residual column H = h/(2a) against τ = t·√(g/a) (VALIDATION.md §5).
@@ -166,10 +185,17 @@ int main(int argc, char** argv)
       std::fprintf(stderr, "dam_break_study: cannot write %s\n", height_csv.c_str());
       return 1;
     }
-    std::fprintf(file, "tau,H,H_martin_moyce,relative_error\n");
+    // The same shift in τ: ΔT/√2 (T = √2·τ).
+    const double tau_shift = setup.time_shift / std::sqrt(2.0), tau_scale = std::sqrt(9.81 / setup.a);  // τ = t·tau_scale
+    std::fprintf(file, "tau,H,H_martin_moyce,relative_error%s\n", shifted ? ",H_shifted,relative_error_shifted" : "");
     for (std::size_t q = 0; q < tau.size(); ++q) {
-      const double h = value_at(history, history.height, tau[q] / std::sqrt(9.81 / setup.a)) / (2 * setup.a);
-      std::fprintf(file, "%.2f,%.4f,%.2f,%.4f\n", tau[q], h, H[q], h / H[q] - 1);
+      const double h = value_at(history, history.height, tau[q] / tau_scale) / (2 * setup.a);
+      std::fprintf(file, "%.2f,%.4f,%.2f,%.4f", tau[q], h, H[q], h / H[q] - 1);
+      if (shifted) {
+        const double h_shifted = value_at(history, history.height, (tau[q] - tau_shift) / tau_scale) / (2 * setup.a);
+        std::fprintf(file, ",%.4f,%.4f", h_shifted, h_shifted / H[q] - 1);
+      }
+      std::fprintf(file, "\n");
     }
     std::fclose(file);
   }

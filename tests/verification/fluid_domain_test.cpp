@@ -188,12 +188,13 @@ TEST(FluidDomain, CollapsingColumnWithItsVolumeHeldFollowsMartinAndMoyce)
   // (the time origin the release, no shift). The weak free surface and the
   // volume correction with the scene's smoothing and step rule, at a/20 (as
   // bench/accuracy/dam_break_study 20 --volume-correction). Bound 5%, the
-  // issue's for the dam break (docs/pfem.md: 3.9%, 2.4% and 4.7% at a/10,
-  // a/20 and a/30; a/8 is too coarse, 11% at τ = 2). Not a/10: there the
+  // issue's for the dam break (docs/pfem.md: 7.4%, 2.8% and 7.1% at a/10,
+  // a/20 and a/30 on an AVX-512 machine, 3.9%, 2.4% and 4.7% on an AVX2
+  // one; a/8 is too coarse, 11% at τ = 2). Not a/10: there the
   // highest node on the wall, late in the collapse, turns on round-off (the
   // two pressure solvers, each to a relative residual of 1e-10, gave +2.0%
   // and +7.4% at τ = 2), while at a/20 they agree within 0.4%. The surge front of the
-  // same runs is 9–18% ahead of the experiment and is not asserted (not
+  // same runs is 7–18% ahead of the experiment and is not asserted (not
   // met, docs/pfem.md).
   const std::vector<double> tau{0.56, 0.77, 0.93, 1.08, 1.28, 1.46, 1.66, 1.84, 2.00};
   const std::vector<double> height{0.94, 0.89, 0.83, 0.78, 0.72, 0.67, 0.61, 0.56, 0.50};
