@@ -13,3 +13,9 @@ target_link_libraries(millsim_geometry PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL m
 if(TARGET CGAL::TBB_support)
   target_link_libraries(millsim_geometry PRIVATE CGAL::TBB_support)
 endif()
+# A CUDA Kokkos's nvcc_wrapper compiles every file, these too; under nvcc
+# Boost.Multiprecision's 128-bit integers (CGAL's fallback number type) do
+# not compile, so CGAL is told to use GMP alone there.
+if(Kokkos_ENABLE_CUDA)
+  target_compile_definitions(millsim_geometry PRIVATE CGAL_DO_NOT_USE_BOOST_MP)
+endif()

@@ -96,6 +96,20 @@ struct LaterNeighbours {
   }
 };
 
+// field(i) for a rank-1 field (c is then 0), field(i, c) for rank 2. The
+// rank is decided here, not in the kernels' lambdas: CUDA's extended
+// lambdas cannot capture a variable first inside `if constexpr`.
+template <class Field>
+KOKKOS_INLINE_FUNCTION typename Field::reference_type element(const Field& field, int i, int c)
+{
+  if constexpr (Field::rank == 1) {
+    (void)c;
+    return field(i);
+  } else {
+    return field(i, c);
+  }
+}
+
 // Reorders field (rank 1 or 2, at most 32 bytes per particle) by
 // permutation (new index → old index) through the scratch memory.
 template <class Field>
@@ -110,17 +124,11 @@ void permute(const Field& field, const View<Real* [4]>& scratch, const View<int*
   Kokkos::parallel_for(
       "millsim::permute_gather", range(n), KOKKOS_LAMBDA(const int i) {
         const int from = permutation(i);
-        if constexpr (Field::rank == 1)
-          buffer(i) = field(from);
-        else
-          for (int c = 0; c < width; ++c) buffer(i * width + c) = field(from, c);
+        for (int c = 0; c < width; ++c) buffer(i * width + c) = element(field, from, c);
       });
   Kokkos::parallel_for(
       "millsim::permute_store", range(n), KOKKOS_LAMBDA(const int i) {
-        if constexpr (Field::rank == 1)
-          field(i) = buffer(i);
-        else
-          for (int c = 0; c < width; ++c) field(i, c) = buffer(i * width + c);
+        for (int c = 0; c < width; ++c) element(field, i, c) = buffer(i * width + c);
       });
 }
 

@@ -4,6 +4,15 @@ include(GoogleTest)
 add_library(millsim_test_main STATIC test_main.cpp)
 target_link_libraries(millsim_test_main PUBLIC GTest::gtest millsim_kernels PRIVATE millsim_warnings)
 
+# The tests are listed by running each binary. With a CUDA Kokkos that needs
+# a GPU, so it is left to ctest (PRE_TEST), not done after the link: the
+# device build then also completes on a machine without one.
+if(Kokkos_ENABLE_CUDA)
+  set(millsim_test_discovery PRE_TEST)
+else()
+  set(millsim_test_discovery POST_BUILD)
+endif()
+
 # millsim_test(NAME LABEL SOURCES...): one GoogleTest binary, each of its
 # tests a CTest test carrying LABEL (unit, verification or slow).
 function(millsim_test name label)
@@ -15,7 +24,7 @@ function(millsim_test name label)
     MILLSIM_EXECUTABLE="$<TARGET_FILE:millsim>"
     MILLSIM_TEST_VERSION="${PROJECT_VERSION}")
   add_dependencies(${name} millsim)
-  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60 DISCOVERY_MODE ${millsim_test_discovery})
 endfunction()
 
 millsim_test(kernels_unit_tests unit kernels/contact_search_test.cpp kernels/particle_growth_test.cpp kernels/state_diagnostics_test.cpp)

@@ -69,6 +69,34 @@ std::set<std::pair<int, int>> listed_pairs(const ParticleState& state, const Nei
 }
 
 // A search over the 2 cm box of random_particles, for particles of radius ≤ 1.5 mm.
+// The kernels of these tests are free functions: a CUDA extended lambda
+// cannot be defined in a TEST body, which is a private member function.
+
+// Every listed slot's spring set to (owner's id, partner's id, 1), touching.
+void label_springs(const NeighborList& list, const View<int*>& id)
+{
+  Kokkos::parallel_for(
+      "test::label_springs", range(id.extent(0)), KOKKOS_LAMBDA(const int i) {
+        for (int s = list.offsets(i); s < list.offsets(i + 1); ++s) {
+          PairSlot& slot = list.slots(s);
+          slot.spring[0] = static_cast<float>(id(i));  // ids below 2^24: exact in a float
+          slot.spring[1] = static_cast<float>(id(slot.partner()));
+          slot.spring[2] = 1;
+          slot.set_touching(true);
+        }
+      });
+}
+
+// Every particle moved by (dx, 0, dz), particle 0 by (first_dx, 0, dz).
+void shift(const View<Real* [4]>& x, Real dx, Real dz, Real first_dx)
+{
+  Kokkos::parallel_for(
+      "test::shift", range(x.extent(0)), KOKKOS_LAMBDA(const int i) {
+        x(i, 0) += i == 0 ? first_dx : dx;
+        x(i, 2) += dz;
+      });
+}
+
 ContactSearch box_search(const coupling::InitialParticles& p, Real skin)
 {
   const Real lower[3] = {0, 0, 0}, upper[3] = {0.02, 0.02, 0.02};
@@ -108,23 +136,10 @@ TEST(ContactSearch, SpringHistoryFollowsItsPairThroughARebuild)
   // Give every listed slot a spring value made from its pair's ids: (owner,
   // partner, 1). A pair whose owner changes in the rebuild must come back
   // negated, (-partner, -owner, -1) seen from the new owner.
-  NeighborList list = search.list();
-  const auto id = state.id;
-  Kokkos::parallel_for(
-      "test::label_springs", range(state.size()), KOKKOS_LAMBDA(const int i) {
-        for (int s = list.offsets(i); s < list.offsets(i + 1); ++s) {
-          PairSlot& slot = list.slots(s);
-          slot.spring[0] = static_cast<float>(id(i));  // ids below 2^24: exact in a float
-          slot.spring[1] = static_cast<float>(id(slot.partner()));
-          slot.spring[2] = 1;
-          slot.set_touching(true);
-        }
-      });
+  label_springs(search.list(), state.id);
   // Move every particle by less than half the skin along x (so every listed
   // pair stays within reach), and force a rebuild by moving one far.
-  auto x = state.position;
-  Kokkos::parallel_for(
-      "test::shift", range(state.size()), KOKKOS_LAMBDA(const int i) { x(i, 0) += (i == 0 ? 0.6 : 0.2) * skin; });
+  shift(state.position, 0.2 * skin, 0, 0.6 * skin);
   ASSERT_TRUE(search.needs_rebuild(state));
   search.rebuild(state);
   auto offsets = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), search.list().offsets);
@@ -211,6 +226,18 @@ TEST(CellColouring, UnitsOfOneClassNeverWriteToTheSameParticle)
 namespace millsim {
 namespace {
 
+// Each listed particle's history with the first wall set to (its id, 0, 0),
+// touching (a free function: see label_springs).
+void label_wall_history(const WallContacts& contacts, const View<int*>& id)
+{
+  const auto listed = contacts.particles();
+  const auto history = contacts.history();
+  Kokkos::parallel_for(
+      "test::label_wall_history", range(contacts.count()), KOKKOS_LAMBDA(const int q) {
+        history(q, 0) = WallContact{{static_cast<float>(id(listed(q))), 0, 0}, 1};
+      });
+}
+
 TEST(WallContacts, HistoryFollowsItsParticleThroughARebuild)
 {
   // Random particles in a 2 cm box with a floor at z = 0: those within the
@@ -229,13 +256,7 @@ TEST(WallContacts, HistoryFollowsItsParticleThroughARebuild)
   search.rebuild(state);
   contacts.update(state, walls, skin, search.permutation());
   ASSERT_GT(contacts.count(), 20);
-  const auto id = state.id;
-  const auto listed = contacts.particles();
-  const auto history = contacts.history();
-  Kokkos::parallel_for(
-      "test::label_wall_history", range(contacts.count()), KOKKOS_LAMBDA(const int q) {
-        history(q, 0) = WallContact{{static_cast<float>(id(listed(q))), 0, 0}, 1};
-      });
+  label_wall_history(contacts, state.id);
   std::set<int> labelled;
   {
     auto ids = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state.id);
@@ -244,12 +265,7 @@ TEST(WallContacts, HistoryFollowsItsParticleThroughARebuild)
   }
   // Move everything down by 0.4 skin (more particles come near the floor)
   // and sideways, then force a rebuild with one particle moved far.
-  auto x = state.position;
-  Kokkos::parallel_for(
-      "test::shift", range(state.size()), KOKKOS_LAMBDA(const int i) {
-        x(i, 2) -= 0.4 * skin;
-        x(i, 0) += (i == 0 ? 0.6 : 0.3) * skin;
-      });
+  shift(state.position, 0.3 * skin, -0.4 * skin, 0.6 * skin);
   ASSERT_TRUE(search.needs_rebuild(state));
   search.rebuild(state);
   contacts.update(state, walls, skin, search.permutation());

@@ -58,6 +58,21 @@ TEST(MotionIntegration, BallisticFlightMatchesClosedForm)
   }
 }
 
+// Every particle's force and torque set (a free function: a CUDA extended
+// lambda cannot be defined in a TEST body, a private member function).
+void set_loads(const ParticleState& state, const Vector3& force, const Vector3& torque)
+{
+  const auto f = state.force, t = state.torque;
+  const Real f_load[3] = {force[0], force[1], force[2]}, t_load[3] = {torque[0], torque[1], torque[2]};  // std::array is host code
+  Kokkos::parallel_for(
+      "test::set_loads", range(state.size()), KOKKOS_LAMBDA(const int i) {
+        for (int d = 0; d < 3; ++d) {
+          f(i, d) = f_load[d];
+          t(i, d) = t_load[d];
+        }
+      });
+}
+
 TEST(MotionIntegration, ConstantForceAndTorqueMatchClosedForm)
 {
   const auto initial = spread_of_particles(5);
@@ -65,15 +80,9 @@ TEST(MotionIntegration, ConstantForceAndTorqueMatchClosedForm)
   auto mass = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state.mass);
   auto inertia = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state.inertia);
   const Vector3 no_gravity{0, 0, 0};
-  const double force[3] = {1e-3, 0, -2e-3};   // N
-  const double torque[3] = {0, 1e-9, 3e-9};   // N·m
-  Kokkos::parallel_for(
-      "test::set_loads", range(state.size()), KOKKOS_LAMBDA(const int i) {
-        for (int d = 0; d < 3; ++d) {
-          state.force(i, d) = force[d];
-          state.torque(i, d) = torque[d];
-        }
-      });
+  const Vector3 force{1e-3, 0, -2e-3};  // N
+  const Vector3 torque{0, 1e-9, 3e-9};  // N·m
+  set_loads(state, force, torque);
   const double dt = 2e-5;
   const long long steps = 500;
   for (long long s = 0; s < steps; ++s) {
