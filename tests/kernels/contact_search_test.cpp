@@ -68,7 +68,6 @@ std::set<std::pair<int, int>> listed_pairs(const ParticleState& state, const Nei
   return pairs;
 }
 
-// A search over the 2 cm box of random_particles, for particles of radius ≤ 1.5 mm.
 // The kernels of these tests are free functions: a CUDA extended lambda
 // cannot be defined in a TEST body, which is a private member function.
 
@@ -97,6 +96,7 @@ void shift(const View<Real* [4]>& x, Real dx, Real dz, Real first_dx)
       });
 }
 
+// A search over the 2 cm box of random_particles, for particles of radius ≤ 1.5 mm.
 ContactSearch box_search(const coupling::InitialParticles& p, Real skin)
 {
   const Real lower[3] = {0, 0, 0}, upper[3] = {0.02, 0.02, 0.02};
