@@ -13,6 +13,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <optional>
+#include <sstream>
+#include <string>
 
 namespace millsim::app {
 
@@ -101,20 +103,29 @@ int run_cli(int argc, const char* const* argv, const CliEnvironment& env)
   std::vector<std::string> overrides;
   bool quiet = false;
   int threads = 0;
+  // CLI::PositiveNumber's own message names the range of a double.
+  const CLI::Validator thread_count(
+      [](std::string& text) {
+        std::istringstream in(text);
+        int n = 0;
+        if (in >> n && in.eof() && n >= 1) return std::string();
+        return "expected a whole number of threads, at least 1; got " + text;
+      },
+      "N>=1");
 
   CLI::App* run = app.add_subcommand("run", "Run a scene and write the run directory");
   run->add_option("scene", scene_file, "Scene file (TOML, SI units)")->required();
   run->add_option("--out,-o", out_dir, "Run directory (default: runs/<scene file stem>)");
   run->add_option("--set", overrides, "Override a scene key: key.path=value (repeatable)")->allow_extra_args(false);
   run->add_flag("--quiet,-q", quiet, "No progress line and no timing table");
-  run->add_option("--threads", threads, "Kokkos threads (default: OMP_NUM_THREADS, else all cores)")->check(CLI::PositiveNumber);
+  run->add_option("--threads", threads, "Kokkos threads (default: OMP_NUM_THREADS, else all cores)")->check(thread_count);
 
   CLI::App* check = app.add_subcommand("check", "Validate a scene and print it with every default filled in");
   check->add_option("scene", scene_file, "Scene file (TOML, SI units)")->required();
   check->add_option("--set", overrides, "Override a scene key: key.path=value (repeatable)")->allow_extra_args(false);
 
   CLI::App* info = app.add_subcommand("info", "Print version, Kokkos execution space, threads, build type and features");
-  info->add_option("--threads", threads, "Kokkos threads (default: OMP_NUM_THREADS, else all cores)")->check(CLI::PositiveNumber);
+  info->add_option("--threads", threads, "Kokkos threads (default: OMP_NUM_THREADS, else all cores)")->check(thread_count);
 
   CLI::App* reference = app.add_subcommand("scene-reference", "Print the scene key reference (docs/scene-reference.md) as Markdown");
 

@@ -204,7 +204,7 @@ private:
   }
 
   std::string file_;
-  std::set<std::string> overridden_;
+  std::set<std::string> overridden_;  // key paths --set gives, and the tables only --set brings in
   ResolvedScene scene_;
   std::set<std::string> written_;  // keys the scene (or --set) gives, valid or not
   std::vector<InputIssue> issues_;
@@ -218,7 +218,9 @@ bool is_key_path(const std::string& path)
 
 // "--set a.b.c=VALUE": VALUE is read as a TOML value; text that is not one
 // (e.g. bead) is taken as a string, so --set particles.material=bead works.
-void apply_override(Toml& root, const std::string& assignment)
+// Adds to `created` the tables the file did not have (a.b if only --set
+// names it): a problem with one of them is reported as --set's.
+void apply_override(Toml& root, const std::string& assignment, std::set<std::string>& created)
 {
   const auto eq = assignment.find('=');
   const std::string path = eq == std::string::npos ? assignment : assignment.substr(0, eq);
@@ -242,7 +244,10 @@ void apply_override(Toml& root, const std::string& assignment)
     walked = join(walked, names[i]);
     auto& children = table->as_table();
     auto it = children.find(names[i]);
-    if (it == children.end()) it = children.emplace(names[i], Toml(typename Toml::table_type{})).first;
+    if (it == children.end()) {
+      it = children.emplace(names[i], Toml(typename Toml::table_type{})).first;
+      created.insert(walked);
+    }
     if (!it->second.is_table())
       throw InputError(InputIssue{"--set", 0, walked, describe_toml(it->second), "is a value, not a table, so " + path + " cannot be set"});
     table = &it->second;
@@ -275,7 +280,7 @@ ResolvedScene resolve_scene(const std::string& file, const std::vector<std::stri
   }
   std::set<std::string> overridden;
   for (const auto& assignment : overrides) {
-    apply_override(root, assignment);
+    apply_override(root, assignment, overridden);
     overridden.insert(assignment.substr(0, assignment.find('=')));
   }
   return Validator(file, overridden).run(root);

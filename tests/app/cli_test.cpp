@@ -69,6 +69,8 @@ TEST(Cli, CommandLineMistakesExitTwo)
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   }
+  const ProcessResult r = run_millsim({"run", ballistic_scene().string(), "--threads", "0"});
+  EXPECT_NE(r.err.find("at least 1"), std::string::npos) << r.err;
 }
 
 TEST(Cli, OutputDirectoryThatIsAFileExitsTwo)

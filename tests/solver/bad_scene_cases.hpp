@@ -202,6 +202,9 @@ inline std::vector<BadSceneCase> bad_scene_cases()
       {"SetUnknownKey", valid_scene, {"simulation.timestep=1e-4"}, "simulation.timestep", "did you mean simulation.time_step?", 0, true},
       {"SetWithoutValue", valid_scene, {"simulation.time_step"}, "simulation.time_step", "expected KEY.PATH=VALUE", 0, true},
       {"SetBelowAValue", valid_scene, {"simulation.time_step.x=1"}, "simulation.time_step", "is a value, not a table", 0, true},
+      // A table that only --set brings in is --set's, not the file's line 1.
+      {"SetUnknownSection", valid_scene, {"simulaton.time_step=1e-4"}, "simulaton", "unknown key", 0, true},
+      {"SetUnknownSubsection", valid_scene, {"simulation.sub.x=1"}, "simulation.sub", "unknown key", 0, true},
   };
 }
 
