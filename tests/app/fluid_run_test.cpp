@@ -64,7 +64,7 @@ TEST(FluidRun, ColumnAtRestIsHydrostaticInTheOutputs)
     // 1% of ρ·g·H (the bound); the discrete solution of a linear
     // field is exact to round-off, so this has a wide margin.
     EXPECT_NEAR(p[a], rho * g * (H - x[3 * a + 2]), 0.01 * rho * g * H) << "node " << a;
-    // Spurious currents: the stand-alone hydrostatic test reaches 1e-13;
+    // Spurious currents: the stand-alone hydrostatic test stays below 1e-12 m/s;
     // 1e-9 m/s is a millionth of the free-fall speed over one spacing.
     for (int k = 0; k < 3; ++k) EXPECT_LT(std::abs(u[3 * a + k]), 1e-9) << "node " << a;
   }

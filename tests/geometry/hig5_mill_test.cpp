@@ -63,8 +63,9 @@ TEST(Hig5Mill, DiscNormalsPointOutOfTheDisc)
 TEST(Hig5Mill, InletAndOutletPatchesCoverTheirCircles)
 {
   // The marked triangles (centroid inside the circle) approach π·d²/4 as the
-  // mesh is refined: 2.87 against 3.14 cm² at the default 10 mm elements,
-  // 3.16 at 2 mm.
+  // mesh is refined: only the triangles the circle crosses are misjudged.
+  // Bounds: 15% where the circle is two 10 mm elements across (the
+  // default), 3% at 2 mm (ten across), and the finer mesh must be closer.
   Hig5Dimensions d;
   const double circle = M_PI * 0.01 * 0.01;
   const Hig5Mill coarse = make_hig5_mill(d);
@@ -73,6 +74,7 @@ TEST(Hig5Mill, InletAndOutletPatchesCoverTheirCircles)
   const Hig5Mill fine = make_hig5_mill(d);
   EXPECT_NEAR(fine.inlet_area, circle, 0.03 * circle);
   EXPECT_NEAR(fine.outlet_area, circle, 0.03 * circle);
+  EXPECT_LT(std::abs(fine.inlet_area - circle), std::abs(coarse.inlet_area - circle));
   ASSERT_EQ(fine.casing.patch.size(), fine.casing.triangles.size());
   for (std::size_t t = 0; t < fine.casing.triangles.size(); ++t) {
     if (fine.casing.patch[t] == no_patch) continue;

@@ -176,6 +176,8 @@ TEST(MotionIntegration, DeferredHalfKickIsTheSameVelocityVerletStep)
   auto wa = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), plain.angular_velocity);
   auto vb = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), deferred.velocity);
   auto wb = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), deferred.angular_velocity);
+  // The two schemes add the same terms in another grouping: round-off of
+  // 100 steps, far below 1e-12 of the value (+1e-3 of a unit where it is 0).
   for (std::size_t i = 0; i < plain.size(); ++i)
     for (int d = 0; d < 3; ++d) {
       EXPECT_NEAR(x_behind(i, d), xa(i, d), 1e-12 * (std::abs(xa(i, d)) + 1e-3));

@@ -6,7 +6,8 @@
 // and rebound angle in the gross-sliding regime (θ ≥ 32.5°), where they follow
 // from rigid-body impulse theory whatever the contact stiffness. Not compared:
 // force–time curves and contact times (a linear spring has t_c = π√(m*/k),
-// Hertz 2.94·δ_max/v: the two differ by design), which are reported.
+// Hertz 2.94·δ_max/v: the two differ by design), which are reported; the
+// linear contact time is checked against its own closed form (tests 1–3).
 
 #include "impact.hpp"
 
@@ -40,6 +41,7 @@ TEST_P(ChungOoiNormal, ElasticImpactReboundsAtImpactSpeedWithTheHertzOverlap)
   EXPECT_NEAR(r.restitution, 1.0, 1e-4);  // no damping: energy back to round-off and O((ω dt)²)
   EXPECT_NEAR(r.max_overlap, c.hertz_overlap, 1e-3 * c.hertz_overlap);  // peak sampled at 2000 steps per contact
   const double linear_time = M_PI * std::sqrt(m_eff / s.stiffness);
+  // 1%: the contact law's tolerance for the contact time (counted in whole steps, 2000 per contact).
   EXPECT_NEAR(r.contact_time, linear_time, 0.01 * linear_time);
   RecordProperty("linear_contact_time_us", std::to_string(r.contact_time * 1e6));
   RecordProperty("hertz_contact_time_us", std::to_string(c.hertz_time * 1e6));

@@ -49,6 +49,29 @@ TEST(FluidDomain, WaterAtRestIsMeshedOnceAndStaysHydrostatic)
     }
 }
 
+TEST(FluidDomain, RemeshesWhenANodeHasMovedAQuarterOfItsSpacingAndNotBefore)
+{
+  // A free block of water (no walls, no gravity) moving at a uniform 1 m/s:
+  // the flow keeps it uniform (no shear, p = 0), every node moves 0.1·h a
+  // step and no tetrahedron changes shape, so only the displacement
+  // trigger (0.25·h since meshing, FluidDomainSettings::remesh_displacement)
+  // can fire: after the third step (0.3·h), and again three steps after
+  // that remesh, never after the first two.
+  const double h = 0.02, speed = 1.0, dt = 0.1 * h / speed;
+  testing::FluidLattice lattice({4, 4, 4}, h);
+  for (auto& u : lattice.nodes.velocity) u = Eigen::Vector3d(speed, 0, 0);
+  const std::size_t count = lattice.nodes.size();
+  FluidDomain water(std::move(lattice.nodes), std::vector<double>(count, h), Fluid::newtonian(1000.0, 1.052e-3));
+  ASSERT_EQ(water.remeshes(), 1);  // the first meshing
+  std::vector<int> remeshed_at;
+  for (int s = 1; s <= 6; ++s)
+    if (water.advance(dt, Eigen::Vector3d::Zero()).remeshed) remeshed_at.push_back(s);
+  EXPECT_EQ(remeshed_at, (std::vector<int>{3, 6}));
+  EXPECT_EQ(water.remeshes(), 3);
+  // Still uniform: the remeshes left the motion alone (round-off of the solves).
+  for (const auto& u : water.nodes().velocity) EXPECT_NEAR((u - Eigen::Vector3d(speed, 0, 0)).norm(), 0, 1e-9);
+}
+
 // Mean of the tetrahedra's mean ratio η = 12·(3V)^⅔/Σl² (1: regular, 0: flat).
 double mean_quality(const FluidDomain& water)
 {
@@ -90,8 +113,9 @@ TEST(FluidDomain, SmoothingImprovesTheMeshAndKeepsTheHydrostaticStateExact)
   ASSERT_EQ(water.nodes().size(), count) << "no node merged or added";
   const double after = mean_quality(water);
   std::printf("mean tetrahedron quality %.3f before, %.3f after 5 smoothed steps; %d meshes\n", before, after, water.remeshes());
-  // Without smoothing nothing moves and the quality stays as it is (0.723):
-  // the rise is the smoothing's (measured 0.034).
+  // Without smoothing nothing moves and the quality stays exactly as it
+  // is, so any rise is the smoothing's; at least 0.02 (3% of it), so that a
+  // smoothing that barely acts fails.
   EXPECT_GT(after, before + 0.02);
   // Interior moves keep the boundary, so the volume (round-off only).
   EXPECT_NEAR(water.volume(), volume, 1e-12 * volume);

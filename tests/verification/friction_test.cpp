@@ -65,6 +65,9 @@ TEST(Friction, SlidingSphereRollsAtFiveSeventhsOfItsSpeed)
   // takes up the stick.
   EXPECT_NEAR(t_found, t_roll, 0.01 * t_roll);
   EXPECT_NEAR(x_found, s_roll, 0.01 * s_roll);
+  // Rolling, the speed is 5/7·v0 whenever the transition came; what
+  // remains is the undamped tangential spring's stick oscillation, of
+  // amplitude μ·g/ω_t ≈ 4e-5 m/s (0.01% of v0): 0.5% of v0 is far above it.
   EXPECT_NEAR(h.velocities()[0].x, 5.0 / 7.0 * v0, 0.005 * v0);
 }
 
@@ -84,6 +87,7 @@ TEST(Friction, RollingResistanceStopsASphereAtTheClosedFormDistance)
     t += dt;
     const double v = h.velocities()[0].x;
     if (v_half == 0 && t >= 0.5 * t_stop) v_half = v;
+    // Stopped: from 1e-3·v0 the deceleration 5/7·μ_r·g takes 0.1% of t_stop to zero.
     if (t_found < 0 && v <= 1e-3 * v0) {
       t_found = t;
       x_found = h.positions()[0].x;
@@ -94,7 +98,11 @@ TEST(Friction, RollingResistanceStopsASphereAtTheClosedFormDistance)
   // one step; the last 0.1% of the speed is lost over a few steps.
   EXPECT_NEAR(t_found, t_stop, 0.02 * t_stop);
   EXPECT_NEAR(x_found, s_stop, 0.02 * s_stop);
+  // Sampled at the first step past t_stop/2 (a step is 3e-6 of t_stop); 1% of
+  // v0 allows the same limiter-free deceleration error as the 2% above, at half the time.
   EXPECT_NEAR(v_half, 0.5 * v0, 0.01 * v0) << "uniform deceleration: half the speed at half the time";
+  // The limiter leaves at most one step's deceleration, 5/7·μ_r·g·Δt = 3e-7
+  // m/s (6e-6 of v0), below the stop threshold.
   EXPECT_LT(std::abs(h.velocities()[0].x), 1e-3 * v0) << "it stays stopped";
 }
 

@@ -104,6 +104,7 @@ TEST(LaplaceSystem, AnalysisIsKeptWhileThePatternIsAndTheRefactorisationIsRight)
   poisson.assemble(c.nodes, c.mesh.tetrahedra, c.mesh.on_boundary);
   EXPECT_EQ(poisson.analyses(), 1);
   const std::vector<double> after = poisson.solve(load);
+  // Two direct solves of K and s·K: round-off of a 7³ lattice's factor.
   for (std::size_t i = 0; i < before.size(); ++i) EXPECT_NEAR(after[i], before[i] / s, 1e-12 * std::abs(before[i]) + 1e-15) << i;
   // Another set of held nodes: another pattern, analysed again.
   std::vector<char> held = c.mesh.on_boundary;
@@ -191,8 +192,8 @@ TEST(LaplaceSystem, DiagonalRobinTermGivesTheClosedForm)
   // the sides: p = g/β + g·(1 − z), linear, which P1 holds exactly. Weakly,
   // ∫∇N·∇p + β·∮_top N p = g·∮_floor N: the top's term lumped into the
   // diagonal (exact for p constant on the face), no node held (the
-  // diagonal anchors the system). Both solvers, to 1e-10 of values of
-  // order 1 (the iteration's relative residual is 1e-10).
+  // diagonal anchors the system). Each of the three solvers, to 1e-10 of
+  // values of order 1 (the iterations' relative residual is 1e-10).
   const CubeMesh c = unit_cube(6);
   const double beta = 4.0, g = 0.5;
   std::vector<double> top(c.nodes.size(), 0.0), rhs(c.nodes.size(), 0.0);
@@ -245,7 +246,7 @@ TEST(LaplaceSystem, IterativeSolvesMatchCholeskyAndFallBackWhenTheyStall)
     EXPECT_EQ(stalled.last_timings().fallbacks, 1);
     for (std::size_t i = 0; i < rhs.size(); ++i) {
       EXPECT_NEAR(by_iteration[i], expected[i], 1e-9 * scale) << i;
-      EXPECT_NEAR(by_fallback[i], expected[i], 1e-12 * scale) << i;
+      EXPECT_NEAR(by_fallback[i], expected[i], 1e-12 * scale) << i;  // the same CHOLMOD solve: round-off
     }
   }
 }

@@ -91,8 +91,11 @@ TEST(TaylorCouette, NewtonianTorqueAndProfileFollowTheClosedForm)
   // The 2% (VALIDATION.md §4).
   EXPECT_NEAR(-t.inner, expected, 0.02 * expected);
   // Steady: what the inner cylinder puts in, the outer one takes out (the
-  // fluid's angular momentum no longer changes); within 1%, the inertia
-  // the reactions leave out (wall_load.hpp) and the steady test's 1e-6.
+  // fluid's angular momentum no longer changes; the free-slip ends carry no
+  // torque). Within 1%: the reactions include the momentum terms
+  // (wall_load.hpp), so what is left is the angular-momentum defect of the
+  // convection's stabilisation, 0.2% of the torque even when spinning up at
+  // this viscosity (the spin-up test below), and the steady test's 1e-6.
   EXPECT_NEAR(t.outer, -t.inner, 0.01 * expected);
   // u_θ = A·r + B/r, within 1% of the wall speed Ω·R1 at every node.
   const double a = -omega * r1 * r1 / (r2 * r2 - r1 * r1), b = omega * r1 * r1 * r2 * r2 / (r2 * r2 - r1 * r1);
@@ -165,7 +168,7 @@ TEST(TaylorCouette, CrossSlurryTorqueFollowsTheOneDimensionalSolution)
       *std::min_element(rates.viscosity.begin(), rates.viscosity.end()),
       *std::max_element(rates.viscosity.begin(), rates.viscosity.end()));
   EXPECT_NEAR(-t.inner, expected, 0.02 * expected);
-  EXPECT_NEAR(t.outer, -t.inner, 0.01 * expected);
+  EXPECT_NEAR(t.outer, -t.inner, 0.01 * expected);  // as for the Newtonian fluid
 }
 
 
@@ -216,6 +219,8 @@ TEST(TaylorCouette, WaterSpinningUpBalancesTheWallTorquesWithItsAngularMomentum)
               impulse, 100 * (impulse / change - 1), stress_impulse);
   ASSERT_GT(change, 0);
   EXPECT_NEAR(impulse, change, 0.06 * change);
+  // The premise that makes this a test of the momentum terms: without them
+  // the reaction would miss most of the change (a fifth: far from the 6%).
   EXPECT_LT(stress_impulse, 0.2 * change);
 }
 
