@@ -38,8 +38,8 @@ TEST(Growth, SpheresInsertedSmallReachTheirDrawnSizes)
   ASSERT_EQ(drawn.size(), 200u);
   ASSERT_EQ(grown.size(), drawn.size());
   for (std::size_t i = 0; i < drawn.size(); ++i) {
-    // One multiplication of a radius of 1e-3 m: half an ulp, 1e-19 m; 1e-15 m is
-    // the frames' 17 significant digits with room.
+    // One multiplication by the ratio: within an ulp of a 1e-3 m radius
+    // (2e-19 m); 1e-15 m leaves room for the ratio applied in other steps.
     EXPECT_NEAR(inserted[i], 0.8 * drawn[i], 1e-15) << i;
     // The growth is a product of per-step factors: round-off of 1e-16 per
     // step over the 3000 steps of growth.

@@ -80,8 +80,13 @@ TEST(MillRun, BadMillInputIsRefusedWithTheKeyNamed)
   const ProcessResult wide = run_millsim({"check", small_mill().string(), "--set", "mill.disc_diameter=0.06"});
   EXPECT_EQ(wide.exit_code, 2);
   EXPECT_NE(wide.err.find("mill.disc_diameter"), std::string::npos) << wide.err;
-
   const auto dir = scratch_directory("mill_stl");
+  const ProcessResult wide_run =
+      run_millsim({"run", small_mill().string(), "--out", (dir / "wide").string(), "--quiet", "--set", "mill.disc_diameter=0.06"});
+  EXPECT_EQ(wide_run.exit_code, 2);
+  EXPECT_NE(wide_run.err.find("mill.disc_diameter"), std::string::npos) << wide_run.err;
+  EXPECT_FALSE(fs::exists(dir / "wide" / "summary.json"));  // before any work
+
   const fs::path stl = write_text(dir / "broken.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0\n");
   const fs::path scene = write_text(dir / "scene.toml", slurp(small_mill()) + "\n[mesh_walls.lid]\nfile = \"broken.stl\"\nmaterial = \"steel\"\n");
   const ProcessResult broken = run_millsim({"run", scene.string(), "--out", (dir / "run").string(), "--quiet"});

@@ -98,8 +98,8 @@ TEST(Friction, RollingResistanceStopsASphereAtTheClosedFormDistance)
   // one step; the last 0.1% of the speed is lost over a few steps.
   EXPECT_NEAR(t_found, t_stop, 0.02 * t_stop);
   EXPECT_NEAR(x_found, s_stop, 0.02 * s_stop);
-  // Sampled at the first step past t_stop/2 (a step is 3e-6 of t_stop); 1% of
-  // v0 allows the same limiter-free deceleration error as the 2% above, at half the time.
+  // Sampled at the first step past t_stop/2 (a step is 3e-6 of t_stop): a
+  // deceleration 2% off (the bound above) puts the speed 1% of v0 off there.
   EXPECT_NEAR(v_half, 0.5 * v0, 0.01 * v0) << "uniform deceleration: half the speed at half the time";
   // The limiter leaves at most one step's deceleration, 5/7·μ_r·g·Δt = 3e-7
   // m/s (6e-6 of v0), below the stop threshold.
