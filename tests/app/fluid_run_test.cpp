@@ -49,7 +49,7 @@ TEST(FluidRun, ColumnAtRestIsHydrostaticInTheOutputs)
   const auto times = io::read_real_dataset(results.id(), "time");
   // t = 0, every 11 steps of 0.903 ms (0.01 s rounded to whole steps), and the end.
   ASSERT_EQ(times.size(), 5u);
-  EXPECT_NEAR(times.back(), 0.03, 1e-3);
+  EXPECT_NEAR(times.back(), 0.03, 1e-3);  // the end: within a step (0.903 ms) of end_time
   const std::string last = "frames/000004/fluid/";
   const auto x = io::read_real_dataset(results.id(), last + "position");
   const auto u = io::read_real_dataset(results.id(), last + "velocity");

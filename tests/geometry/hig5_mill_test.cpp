@@ -32,7 +32,7 @@ TEST(Hig5Mill, DefaultEnclosesThePapersVolume)
   EXPECT_EQ(mill.shaft.name, "shaft");
   // Chamber = enclosed − shaft − nine disc annuli, by hand.
   const double shaft = M_PI * 0.02 * 0.02 * (0.3508 - 0.02), discs = 9 * M_PI * (0.06 * 0.06 - 0.02 * 0.02) * 0.01;
-  EXPECT_NEAR(mill.chamber_volume, mill.enclosed_volume - shaft - discs, 1e-12);
+  EXPECT_NEAR(mill.chamber_volume, mill.enclosed_volume - shaft - discs, 1e-12);  // m³, round-off of litres (1e-3 m³)
   EXPECT_GT(mill.triangle_count(), 1000u);
 }
 

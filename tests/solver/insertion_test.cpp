@@ -63,6 +63,8 @@ std_diameter = 0.25e-3
   for (std::size_t i = 0; i < 1500; ++i) {
     const auto& x = in.particles.position[i];
     const double r = in.particles.radius[i], rho = std::hypot(x[0], x[1]);
+    // Inside the annulus; 1e-12 m is the round-off of placing a sphere on
+    // its boundary (coordinates of 0.05 m carry 1e-17 m per ulp).
     EXPECT_GE(rho - r, 0.01 - 1e-12);
     EXPECT_LE(rho + r, 0.04 + 1e-12);
     EXPECT_GE(x[2] - r, -1e-12);
@@ -72,6 +74,7 @@ std_diameter = 0.25e-3
     volume += 4.0 / 3.0 * M_PI * r * r * r;
     mass += 3900 * 4.0 / 3.0 * M_PI * r * r * r;
   }
+  // The report sums the same masses in its own order: round-off of 1500 terms.
   EXPECT_NEAR(in.report.mass, mass, 1e-12 * mass);
   const double region = M_PI * (0.04 * 0.04 - 0.01 * 0.01) * 0.05;
   EXPECT_NEAR(in.report.packing_fraction, volume / region, 1e-12);
