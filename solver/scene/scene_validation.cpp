@@ -218,9 +218,9 @@ bool is_key_path(const std::string& path)
 
 // "--set a.b.c=VALUE": VALUE is read as a TOML value; text that is not one
 // (e.g. bead) is taken as a string, so --set particles.material=bead works.
-// Adds to `created` the tables the file did not have (a.b if only --set
-// names it): a problem with one of them is reported as --set's.
-void apply_override(Toml& root, const std::string& assignment, std::set<std::string>& created)
+// Adds to `from_set` the key path and the tables the file did not have (a.b
+// if only --set names it): a problem with one of them is reported as --set's.
+void apply_override(Toml& root, const std::string& assignment, std::set<std::string>& from_set)
 {
   const auto eq = assignment.find('=');
   const std::string path = eq == std::string::npos ? assignment : assignment.substr(0, eq);
@@ -246,13 +246,14 @@ void apply_override(Toml& root, const std::string& assignment, std::set<std::str
     auto it = children.find(names[i]);
     if (it == children.end()) {
       it = children.emplace(names[i], Toml(typename Toml::table_type{})).first;
-      created.insert(walked);
+      from_set.insert(walked);
     }
     if (!it->second.is_table())
       throw InputError(InputIssue{"--set", 0, walked, describe_toml(it->second), "is a value, not a table, so " + path + " cannot be set"});
     table = &it->second;
   }
   table->as_table()[names.back()] = value;
+  from_set.insert(path);
 }
 
 std::string first_line(const std::string& text)
@@ -279,10 +280,7 @@ ResolvedScene resolve_scene(const std::string& file, const std::vector<std::stri
     throw InputError(InputIssue{file, static_cast<int>(e.location().line()), "", "", "expected valid TOML: " + reason});
   }
   std::set<std::string> overridden;
-  for (const auto& assignment : overrides) {
-    apply_override(root, assignment, overridden);
-    overridden.insert(assignment.substr(0, assignment.find('=')));
-  }
+  for (const auto& assignment : overrides) apply_override(root, assignment, overridden);
   return Validator(file, overridden).run(root);
 }
 

@@ -161,11 +161,11 @@ std_diameter = 0.4e-3
   const double mean = sum / in.particles.radius.size();
   const auto phi = [](double z) { return std::exp(-0.5 * z * z) / std::sqrt(2 * M_PI); };
   const auto Phi = [](double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); };
-  const double a = -0.5, b = 2.0, z = Phi(b) - Phi(a);
-  const double expected = 2.2e-3 + 0.4e-3 * (phi(a) - phi(b)) / z;
+  const double a = -0.5, b = 2.0, z = Phi(b) - Phi(a), shift = (phi(a) - phi(b)) / z;
+  const double expected = 2.2e-3 + 0.4e-3 * shift;
   // 4 standard errors of the mean, σ_trunc/√n with the truncated normal's
   // σ_trunc² = σ²·[1 + (a·φ(a) − b·φ(b))/Z − ((φ(a) − φ(b))/Z)²] (0.25 mm).
-  const double sigma = 0.4e-3 * std::sqrt(1 + (a * phi(a) - b * phi(b)) / z - std::pow((phi(a) - phi(b)) / z, 2));
+  const double sigma = 0.4e-3 * std::sqrt(1 + (a * phi(a) - b * phi(b)) / z - shift * shift);
   EXPECT_NEAR(mean, expected, 4 * sigma / std::sqrt(static_cast<double>(in.particles.radius.size())));
 }
 
