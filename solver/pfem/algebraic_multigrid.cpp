@@ -322,7 +322,7 @@ void AlgebraicMultigrid::cycle(std::size_t level) const
   smooth(l, false);
 }
 
-void AlgebraicMultigrid::smooth(const Level& l, bool from_zero) const
+void AlgebraicMultigrid::smooth(const Level& l, bool pre) const
 {
   // The Chebyshev iteration for A·x = b preconditioned by D⁻¹ on the
   // interval [upper/30, upper] (Saad, Iterative Methods, Alg. 12.1): 1.1·ρ
@@ -331,16 +331,17 @@ void AlgebraicMultigrid::smooth(const Level& l, bool from_zero) const
   const double upper = 1.1 * l.largest, lower = upper / 30;
   const double centre = (upper + lower) / 2, half_width = (upper - lower) / 2, sigma = centre / half_width;
   double rho = 1 / sigma;
-  if (from_zero)
+  if (pre)
     l.r = l.b;
   else
     l.r = l.b - l.a * l.x;
   l.d = l.inverse_diagonal.cwiseProduct(l.r) / centre;
-  if (from_zero)
+  if (pre)
     l.x = l.d;
   else
     l.x += l.d;
   for (int k = 1; k <= degree_; ++k) {
+    if (k == degree_ && !pre) break;  // the last residual only feeds the restriction
     l.r.noalias() -= l.a * l.d;
     if (k == degree_) break;
     const double rho_next = 1 / (2 * sigma - rho);

@@ -69,8 +69,10 @@ private:
   };
   void build_levels(const Matrix& a);
   void cycle(std::size_t level) const;  // x ≈ A⁻¹·b on that level, from its b
-  // Chebyshev smoothing of x on that level, from x = 0 or from its x; leaves r = b − A·x.
-  void smooth(const Level& level, bool from_zero) const;
+  // Chebyshev smoothing of x on that level. Before the coarse correction
+  // (pre): from x = 0, leaving r = b − A·x for the restriction; after it:
+  // from its x, r left stale (nothing reads it, so its product is saved).
+  void smooth(const Level& level, bool pre) const;
 
   std::vector<Level> levels_;
   Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> coarsest_;

@@ -1,4 +1,5 @@
 #include "fractional_step.hpp"
+#include "thread_blocks.hpp"
 
 #include <cmath>
 #include <limits>
@@ -69,12 +70,16 @@ void FractionalStep::nodal_pressure_forces(const std::vector<std::array<int, 4>>
 {
   // ∫N_a ∇p dV of a nodal field p, lumped per node (N for p in Pa).
   pressure_forces_.assign(p.size(), Eigen::Vector3d::Zero());
-  for (std::size_t e = 0; e < elements_.size(); ++e) {
-    const auto& t = tetrahedra[e];
-    Eigen::Vector3d gradient = Eigen::Vector3d::Zero();
-    for (int b = 0; b < 4; ++b) gradient += p[node(t[b])] * elements_[e].gradient.row(b).transpose();
-    for (int a = 0; a < 4; ++a) pressure_forces_[node(t[a])] += elements_[e].volume / 4 * gradient;
-  }
+  for_each_thread_block(p.size(), [&](const ThreadBlock& block) {
+    for (std::size_t e = 0; e < elements_.size(); ++e) {
+      const auto& t = tetrahedra[e];
+      if (!block.owns_any(t)) continue;
+      Eigen::Vector3d gradient = Eigen::Vector3d::Zero();
+      for (int b = 0; b < 4; ++b) gradient += p[node(t[b])] * elements_[e].gradient.row(b).transpose();
+      for (int a = 0; a < 4; ++a)
+        if (block.owns(t[a])) pressure_forces_[node(t[a])] += elements_[e].volume / 4 * gradient;
+    }
+  });
 }
 
 void FractionalStep::check_sizes(const FluidNodes& nodes, const geometry::AlphaMesh& mesh) const
@@ -94,10 +99,13 @@ void FractionalStep::check_sizes(const FluidNodes& nodes, const geometry::AlphaM
 void FractionalStep::compute_elements(const FluidNodes& nodes, const geometry::AlphaMesh& mesh)
 {
   elements_.resize(mesh.tetrahedra.size());
-  for (std::size_t e = 0; e < mesh.tetrahedra.size(); ++e) {
-    const auto& t = mesh.tetrahedra[e];
-    elements_[e] = p1_tetrahedron({nodes.position[node(t[0])], nodes.position[node(t[1])], nodes.position[node(t[2])], nodes.position[node(t[3])]});
-  }
+  for_each_thread_block(elements_.size(), [&](const ThreadBlock& block) {
+    for (int e = block.first; e < block.last; ++e) {
+      const auto& t = mesh.tetrahedra[static_cast<std::size_t>(e)];
+      elements_[static_cast<std::size_t>(e)] = p1_tetrahedron(
+          {nodes.position[node(t[0])], nodes.position[node(t[1])], nodes.position[node(t[2])], nodes.position[node(t[3])]});
+    }
+  });
 }
 
 void FractionalStep::explicit_terms(const FluidNodes& nodes, const geometry::AlphaMesh& mesh, const Fluid& fluid, double dt,
@@ -119,52 +127,73 @@ void FractionalStep::explicit_terms(const FluidNodes& nodes, const geometry::Alp
   convective_speed_.resize(elements_.size());
   convective_rate_.assign(elements_.size(), zero);
   convective_mean_.assign(elements_.size(), zero);
-  bool any_convects = false;
-  for (std::size_t e = 0; e < elements_.size(); ++e) {
-    const auto& t = mesh.tetrahedra[e];
-    const P1Tetrahedron& el = elements_[e];
-    const Eigen::Matrix3d velocity_gradient = velocity_gradient_of(nodes, t, el);
-    const double shear_rate = shear_rate_of(velocity_gradient);
-    const double mu = fluid.viscosity_at(shear_rate);
-    report.max_shear_rate = std::max(report.max_shear_rate, shear_rate);
-    report.min_viscosity = std::min(report.min_viscosity, mu);
-    report.max_viscosity = std::max(report.max_viscosity, mu);
+  // Each thread sums into the nodes of its block (thread_blocks.hpp); the
+  // tetrahedron's own values and the extremes come from the thread that
+  // owns its first node.
+  struct Extremes {
+    double max_shear_rate = 0, min_viscosity = std::numeric_limits<double>::infinity(), max_viscosity = 0;
+    bool any_convects = false;
+  };
+  std::vector<Extremes> extremes(static_cast<std::size_t>(host_threads()));
+  for_each_thread_block(n, [&](const ThreadBlock& block) {
+    Extremes& mine = extremes[static_cast<std::size_t>(block.thread)];
+    for (std::size_t e = 0; e < elements_.size(); ++e) {
+      const auto& t = mesh.tetrahedra[e];
+      if (!block.owns_any(t)) continue;
+      const P1Tetrahedron& el = elements_[e];
+      const Eigen::Matrix3d velocity_gradient = velocity_gradient_of(nodes, t, el);
+      const double shear_rate = shear_rate_of(velocity_gradient);
+      const double mu = fluid.viscosity_at(shear_rate);
 
-    // Convective velocity c = u − u_mesh: u at fixed nodes, 0 at moving ones.
-    Eigen::Vector3d convective_sum = zero;
-    std::array<Eigen::Vector3d, 4> convective;
-    bool convects = false;
-    for (int b = 0; b < 4; ++b) {
-      convective[b] = at_or(nodes.fixed, node(t[b]), no) ? nodes.velocity[node(t[b])] : zero;
-      convective_sum += convective[b];
-      convects = convects || convective[b].squaredNorm() > 0;
-    }
-    viscosity_[e] = mu;
-    convective_speed_[e] = convective_sum.norm() / 4;
-    convective_mean_[e] = convective_sum / 4;
-    if (convects) convective_rate_[e] = velocity_gradient * convective_mean_[e];  // (c̄·∇)u on the element
-    any_convects = any_convects || convects;
-
-    for (int a = 0; a < 4; ++a) {
-      const std::size_t i = node(t[a]);
-      lumped_[i] += el.volume / 4;
-      // The transposed half of the viscous stress, explicit (the other half,
-      // μ·∇u, is implicit in the predictor).
-      forces_[i] -= mu * el.volume * velocity_gradient.transpose() * el.gradient.row(a).transpose();
-      if (convects) convection_[i] -= rho * el.volume / 20 * velocity_gradient * (convective_sum + convective[a]);
-    }
-    if (!nodes.outflow.empty())
-      for (int k = 0; k < 4; ++k) {
-        // The face opposite node k, when all of its nodes are outflow nodes:
-        // outward area vector A·n = −3·V·∇N_k, so ∫N_a μ·(∇u)ᵀ·n dA =
-        // −V·μ·Gᵀ·∇N_k for each of its three nodes.
-        bool outflow_face = true;
-        for (int a = 0; a < 4; ++a) outflow_face = outflow_face && (a == k || nodes.outflow[node(t[a])]);
-        if (!outflow_face) continue;
-        const Eigen::Vector3d traction = -el.volume * mu * velocity_gradient.transpose() * el.gradient.row(k).transpose();
-        for (int a = 0; a < 4; ++a)
-          if (a != k) forces_[node(t[a])] += traction;
+      // Convective velocity c = u − u_mesh: u at fixed nodes, 0 at moving ones.
+      Eigen::Vector3d convective_sum = zero;
+      std::array<Eigen::Vector3d, 4> convective;
+      bool convects = false;
+      for (int b = 0; b < 4; ++b) {
+        convective[b] = at_or(nodes.fixed, node(t[b]), no) ? nodes.velocity[node(t[b])] : zero;
+        convective_sum += convective[b];
+        convects = convects || convective[b].squaredNorm() > 0;
       }
+      if (block.owns(t[0])) {
+        mine.max_shear_rate = std::max(mine.max_shear_rate, shear_rate);
+        mine.min_viscosity = std::min(mine.min_viscosity, mu);
+        mine.max_viscosity = std::max(mine.max_viscosity, mu);
+        mine.any_convects = mine.any_convects || convects;
+        viscosity_[e] = mu;
+        convective_speed_[e] = convective_sum.norm() / 4;
+        convective_mean_[e] = convective_sum / 4;
+        if (convects) convective_rate_[e] = velocity_gradient * convective_mean_[e];  // (c̄·∇)u on the element
+      }
+
+      for (int a = 0; a < 4; ++a) {
+        if (!block.owns(t[a])) continue;
+        const std::size_t i = node(t[a]);
+        lumped_[i] += el.volume / 4;
+        // The transposed half of the viscous stress, explicit (the other half,
+        // μ·∇u, is implicit in the predictor).
+        forces_[i] -= mu * el.volume * velocity_gradient.transpose() * el.gradient.row(a).transpose();
+        if (convects) convection_[i] -= rho * el.volume / 20 * velocity_gradient * (convective_sum + convective[a]);
+      }
+      if (!nodes.outflow.empty())
+        for (int k = 0; k < 4; ++k) {
+          // The face opposite node k, when all of its nodes are outflow nodes:
+          // outward area vector A·n = −3·V·∇N_k, so ∫N_a μ·(∇u)ᵀ·n dA =
+          // −V·μ·Gᵀ·∇N_k for each of its three nodes.
+          bool outflow_face = true;
+          for (int a = 0; a < 4; ++a) outflow_face = outflow_face && (a == k || nodes.outflow[node(t[a])]);
+          if (!outflow_face) continue;
+          const Eigen::Vector3d traction = -el.volume * mu * velocity_gradient.transpose() * el.gradient.row(k).transpose();
+          for (int a = 0; a < 4; ++a)
+            if (a != k && block.owns(t[a])) forces_[node(t[a])] += traction;
+        }
+    }
+  });
+  bool any_convects = false;
+  for (const Extremes& x : extremes) {
+    report.max_shear_rate = std::max(report.max_shear_rate, x.max_shear_rate);
+    report.min_viscosity = std::min(report.min_viscosity, x.min_viscosity);
+    report.max_viscosity = std::max(report.max_viscosity, x.max_viscosity);
+    any_convects = any_convects || x.any_convects;
   }
   if (elements_.empty()) report.min_viscosity = 0;
   if (any_convects) stabilise_convection(mesh, rho, dt);
@@ -181,21 +210,27 @@ void FractionalStep::stabilise_convection(const geometry::AlphaMesh& mesh, doubl
   // (convective_limit) instead of 2ν/|c|².
   const std::size_t n = lumped_.size();
   convective_projection_.assign(n, Eigen::Vector3d::Zero());
-  for (std::size_t e = 0; e < elements_.size(); ++e)
-    for (int a : mesh.tetrahedra[e]) convective_projection_[node(a)] += elements_[e].volume / 4 * convective_rate_[e];
-  for (std::size_t a = 0; a < n; ++a)
-    if (lumped_[a] > 0) convective_projection_[a] /= lumped_[a];
-  for (std::size_t e = 0; e < elements_.size(); ++e) {
-    if (convective_speed_[e] == 0) continue;
-    const auto& t = mesh.tetrahedra[e];
-    const P1Tetrahedron& el = elements_[e];
-    Eigen::Vector3d residual = convective_rate_[e];
-    for (int a : t) residual -= convective_projection_[node(a)] / 4;
-    const double size = element_size(el.volume);
-    const double tau = 1 / (4 * viscosity_[e] / (size * size) + 2 * rho * convective_speed_[e] / size + rho / dt);
-    for (int a = 0; a < 4; ++a)
-      convection_[node(t[a])] -= tau * rho * rho * el.volume * el.gradient.row(a).dot(convective_mean_[e]) * residual;
-  }
+  for_each_thread_block(n, [&](const ThreadBlock& block) {
+    for (std::size_t e = 0; e < elements_.size(); ++e)
+      for (int a : mesh.tetrahedra[e])
+        if (block.owns(a)) convective_projection_[node(a)] += elements_[e].volume / 4 * convective_rate_[e];
+    for (int a = block.first; a < block.last; ++a)
+      if (lumped_[node(a)] > 0) convective_projection_[node(a)] /= lumped_[node(a)];
+  });
+  for_each_thread_block(n, [&](const ThreadBlock& block) {
+    for (std::size_t e = 0; e < elements_.size(); ++e) {
+      const auto& t = mesh.tetrahedra[e];
+      if (convective_speed_[e] == 0 || !block.owns_any(t)) continue;
+      const P1Tetrahedron& el = elements_[e];
+      Eigen::Vector3d residual = convective_rate_[e];
+      for (int a : t) residual -= convective_projection_[node(a)] / 4;
+      const double size = element_size(el.volume);
+      const double tau = 1 / (4 * viscosity_[e] / (size * size) + 2 * rho * convective_speed_[e] / size + rho / dt);
+      for (int a = 0; a < 4; ++a)
+        if (block.owns(t[a]))
+          convection_[node(t[a])] -= tau * rho * rho * el.volume * el.gradient.row(a).dot(convective_mean_[e]) * residual;
+    }
+  });
 }
 
 namespace {
@@ -206,30 +241,34 @@ template <class Viscosity>
 double convective_limit_of(const FluidNodes& nodes, const geometry::AlphaMesh& mesh, double density, Viscosity viscosity)
 {
   const char no = 0;
-  double limit = std::numeric_limits<double>::infinity();
-  for (std::size_t e = 0; e < mesh.tetrahedra.size(); ++e) {
-    const auto& t = mesh.tetrahedra[e];
-    double fastest = 0, fastest_convective = 0, shortest_edge2 = std::numeric_limits<double>::infinity();
-    for (int a = 0; a < 4; ++a) {
-      const double speed = nodes.velocity[node(t[a])].norm();
-      fastest = std::max(fastest, speed);
-      if (at_or(nodes.fixed, node(t[a]), no)) fastest_convective = std::max(fastest_convective, speed);
-      for (int b = a + 1; b < 4; ++b) shortest_edge2 = std::min(shortest_edge2, (nodes.position[node(t[a])] - nodes.position[node(t[b])]).squaredNorm());
+  std::vector<double> limits(static_cast<std::size_t>(host_threads()), std::numeric_limits<double>::infinity());
+  for_each_thread_block(mesh.tetrahedra.size(), [&](const ThreadBlock& block) {
+    double& limit = limits[static_cast<std::size_t>(block.thread)];
+    for (int e = block.first; e < block.last; ++e) {
+      const auto& t = mesh.tetrahedra[static_cast<std::size_t>(e)];
+      double fastest = 0, fastest_convective = 0, shortest_edge2 = std::numeric_limits<double>::infinity();
+      for (int a = 0; a < 4; ++a) {
+        const double speed = nodes.velocity[node(t[a])].norm();
+        fastest = std::max(fastest, speed);
+        if (at_or(nodes.fixed, node(t[a]), no)) fastest_convective = std::max(fastest_convective, speed);
+        for (int b = a + 1; b < 4; ++b)
+          shortest_edge2 = std::min(shortest_edge2, (nodes.position[node(t[a])] - nodes.position[node(t[b])]).squaredNorm());
+      }
+      if (fastest > 0) limit = std::min(limit, std::sqrt(shortest_edge2) / fastest);
+      if (fastest_convective > 0) {
+        // Forward Euler on the convective term is stable for Δt ≤ 2·ν_e/|c|²
+        // with ν_e the viscosity plus the sub-scales' diffusion ρ·τ·|c|²
+        // (stabilise_convection; τ here without its 1/Δt term): about h/|c|
+        // once convection dominates.
+        const auto x = [&](int k) -> const Eigen::Vector3d& { return nodes.position[node(t[static_cast<std::size_t>(k)])]; };
+        const double size = element_size((x(1) - x(0)).cross(x(2) - x(0)).dot(x(3) - x(0)) / 6);
+        const double mu = viscosity(static_cast<std::size_t>(e)), c = fastest_convective;
+        const double tau = 1 / (4 * mu / (size * size) + 2 * density * c / size);
+        limit = std::min(limit, 2 * mu / density / (c * c) + 2 * density * tau);
+      }
     }
-    if (fastest > 0) limit = std::min(limit, std::sqrt(shortest_edge2) / fastest);
-    if (fastest_convective > 0) {
-      // Forward Euler on the convective term is stable for Δt ≤ 2·ν_e/|c|²
-      // with ν_e the viscosity plus the sub-scales' diffusion ρ·τ·|c|²
-      // (stabilise_convection; τ here without its 1/Δt term): about h/|c|
-      // once convection dominates.
-      const auto x = [&](int k) -> const Eigen::Vector3d& { return nodes.position[node(t[static_cast<std::size_t>(k)])]; };
-      const double size = element_size((x(1) - x(0)).cross(x(2) - x(0)).dot(x(3) - x(0)) / 6);
-      const double mu = viscosity(e), c = fastest_convective;
-      const double tau = 1 / (4 * mu / (size * size) + 2 * density * c / size);
-      limit = std::min(limit, 2 * mu / density / (c * c) + 2 * density * tau);
-    }
-  }
-  return limit;
+  });
+  return *std::min_element(limits.begin(), limits.end());
 }
 
 }  // namespace
@@ -322,7 +361,12 @@ FluidStepReport FractionalStep::advance(FluidNodes& nodes, const geometry::Alpha
   // holds strongly or weakly (and the first pressure holds it strongly).
   held_or_surface_.resize(n);
   for (std::size_t a = 0; a < n; ++a) held_or_surface_[a] = held_[a] || surface_[a];
-  for (const int a : pieces_without_held_node(n, tetrahedra, held_or_surface_)) held_[node(a)] = held_or_surface_[node(a)] = 1;
+  if (held_or_surface_ != gauge_flags_ || tetrahedra != gauge_tetrahedra_) {
+    gauge_nodes_ = pieces_without_held_node(n, tetrahedra, held_or_surface_);
+    gauge_flags_ = held_or_surface_;
+    gauge_tetrahedra_ = tetrahedra;
+  }
+  for (const int a : gauge_nodes_) held_[node(a)] = held_or_surface_[node(a)] = 1;
 
   if (nodes.pressure.size() == n) {
     // Where p is held, pⁿ is 0 too: a node the remesh has just put on the
@@ -362,7 +406,7 @@ FluidStepReport FractionalStep::advance(FluidNodes& nodes, const geometry::Alpha
   // arbitrarily small), F the explicit forces; one matrix, a solve per
   // component, walls held at their velocity: conjugate gradients started
   // from uⁿ, since ρ·M_L/Δt dominates the diagonal.
-  viscous_.assemble(nodes.position, tetrahedra, nodes.wall, viscosity_, rho / dt);
+  viscous_.assemble(nodes.position, tetrahedra, nodes.wall, viscosity_, rho / dt, {}, elements_);
   predicted_.resize(n);
   for (int c = 0; c < 3; ++c) {
     for (std::size_t a = 0; a < n; ++a) {
@@ -399,37 +443,43 @@ FluidStepReport FractionalStep::advance(FluidNodes& nodes, const geometry::Alpha
   for (std::size_t a = 0; a < n; ++a) projection_[a] = lumped_[a] > 0 ? Eigen::Vector3d(pressure_forces_[a] / lumped_[a]) : zero;
   std::fill(rhs_.begin(), rhs_.end(), 0.0);
   weights_.resize(elements_.size());
-  for (std::size_t e = 0; e < elements_.size(); ++e) {
-    const auto& t = tetrahedra[e];
-    const P1Tetrahedron& el = elements_[e];
-    const double size = element_size(el.volume);
-    const double tau = 1 / (4 * viscosity_[e] / (size * size) + 2 * rho * convective_speed_[e] / size + rho / dt);
-    weights_[e] = 1 + rho * tau / dt;
-    double divergence = 0;
-    Eigen::Vector3d fluctuation = zero;  // ∇pⁿ − Π̄ⁿ on the tetrahedron
-    for (int b = 0; b < 4; ++b) {
-      const std::size_t i = node(t[b]);
-      divergence += el.gradient.row(b).dot(predicted_[i]);
-      fluctuation += nodes.pressure[i] * el.gradient.row(b).transpose() - projection_[i] / 4;
-    }
-    for (int a = 0; a < 4; ++a)
-      rhs_[node(t[a])] -= rho / dt * el.volume * (divergence / 4 + tau * el.gradient.row(a).dot(fluctuation));
-  }
-  if (weak_surface) {
-    // The Robin term carries the weight 1 + ρτ/Δt of the Laplacian it
-    // closes: the mean of the node's tetrahedra.
-    node_weight_.assign(n, 0.0);
-    node_tetrahedra_.assign(n, 0);
-    for (std::size_t e = 0; e < elements_.size(); ++e)
-      for (int a : tetrahedra[e]) {
-        node_weight_[node(a)] += weights_[e];
-        ++node_tetrahedra_[node(a)];
+  // The Robin term of the weak surface carries the weight 1 + ρτ/Δt of the
+  // Laplacian it closes: the mean of the node's tetrahedra.
+  node_weight_.assign(weak_surface ? n : 0, 0.0);
+  node_tetrahedra_.assign(weak_surface ? n : 0, 0);
+  for_each_thread_block(n, [&](const ThreadBlock& block) {
+    for (std::size_t e = 0; e < elements_.size(); ++e) {
+      const auto& t = tetrahedra[e];
+      if (!block.owns_any(t)) continue;
+      const P1Tetrahedron& el = elements_[e];
+      const double size = element_size(el.volume);
+      const double tau = 1 / (4 * viscosity_[e] / (size * size) + 2 * rho * convective_speed_[e] / size + rho / dt);
+      const double weight = 1 + rho * tau / dt;
+      if (block.owns(t[0])) weights_[e] = weight;
+      double divergence = 0;
+      Eigen::Vector3d fluctuation = zero;  // ∇pⁿ − Π̄ⁿ on the tetrahedron
+      for (int b = 0; b < 4; ++b) {
+        const std::size_t i = node(t[b]);
+        divergence += el.gradient.row(b).dot(predicted_[i]);
+        fluctuation += nodes.pressure[i] * el.gradient.row(b).transpose() - projection_[i] / 4;
       }
-    for (std::size_t a = 0; a < n; ++a)
-      if (node_tetrahedra_[a] > 0) surface_robin_[a] *= node_weight_[a] / node_tetrahedra_[a];
-    poisson_.assemble(nodes.position, tetrahedra, held_, weights_, 0, surface_robin_);
+      for (int a = 0; a < 4; ++a) {
+        if (!block.owns(t[a])) continue;
+        rhs_[node(t[a])] -= rho / dt * el.volume * (divergence / 4 + tau * el.gradient.row(a).dot(fluctuation));
+        if (weak_surface) {
+          node_weight_[node(t[a])] += weight;
+          ++node_tetrahedra_[node(t[a])];
+        }
+      }
+    }
+    if (weak_surface)
+      for (int a = block.first; a < block.last; ++a)
+        if (node_tetrahedra_[node(a)] > 0) surface_robin_[node(a)] *= node_weight_[node(a)] / node_tetrahedra_[node(a)];
+  });
+  if (weak_surface) {
+    poisson_.assemble(nodes.position, tetrahedra, held_, weights_, 0, surface_robin_, elements_);
   } else {
-    poisson_.assemble(nodes.position, tetrahedra, held_, weights_);
+    poisson_.assemble(nodes.position, tetrahedra, held_, weights_, 0, {}, elements_);
   }
   const std::vector<double> increment = poisson_.solve(rhs_);
   for (std::size_t a = 0; a < n; ++a) {

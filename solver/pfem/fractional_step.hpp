@@ -165,6 +165,11 @@ private:
   // Scratch, kept between steps so that a step allocates nothing once sized.
   std::vector<P1Tetrahedron> elements_;
   std::vector<char> held_, surface_, held_or_surface_;  // p held; on the free surface; either
+  // The gauge nodes of the last step, and the mesh and flags they were found
+  // on: the connectivity walk is redone only when either changes.
+  std::vector<std::array<int, 4>> gauge_tetrahedra_;
+  std::vector<char> gauge_flags_;
+  std::vector<int> gauge_nodes_;
   std::vector<double> surface_robin_;   // per node, the lumped Robin term of the weak free surface, m
   std::vector<double> node_weight_;     // per node, Σ of its tetrahedra's pressure weights (weak surface)
   std::vector<int> node_tetrahedra_;    // per node, how many tetrahedra it is in (weak surface)

@@ -2,6 +2,7 @@
 
 #include "algebraic_multigrid.hpp"
 #include "p1_tetrahedron.hpp"
+#include "thread_blocks.hpp"
 
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/Sparse>
@@ -31,6 +32,7 @@ struct LaplaceSystem::Sparse {
   // Both halves, row by row: Eigen runs the product of a row-major matrix
   // with a vector on every OpenMP thread (a one-triangle product on one).
   Eigen::SparseMatrix<double, Eigen::RowMajor, int> symmetric;
+  std::vector<int> mirror;  // per entry of `symmetric`, where it sits in `matrix`
   Eigen::ConjugateGradient<Eigen::SparseMatrix<double, Eigen::RowMajor, int>, Eigen::Lower | Eigen::Upper> cg;
   AlgebraicMultigrid multigrid;
   int iteration_limit = 0;  // 0: twice the unknowns (Eigen's default)
@@ -86,7 +88,7 @@ void LaplaceSystem::set_iteration_limit(int iterations)
 
 void LaplaceSystem::assemble(const std::vector<Eigen::Vector3d>& nodes, const std::vector<std::array<int, 4>>& tetrahedra,
                              const std::vector<char>& held, const std::vector<double>& weights, double mass_shift,
-                             const std::vector<double>& diagonal)
+                             const std::vector<double>& diagonal, const std::vector<P1Tetrahedron>& elements)
 {
   if (!diagonal.empty() && diagonal.size() != nodes.size())
     throw std::invalid_argument("LaplaceSystem: " + std::to_string(nodes.size()) + " nodes but " + std::to_string(diagonal.size()) +
@@ -97,14 +99,20 @@ void LaplaceSystem::assemble(const std::vector<Eigen::Vector3d>& nodes, const st
   if (held.size() != nodes.size())
     throw std::invalid_argument("LaplaceSystem: " + std::to_string(nodes.size()) + " nodes but " + std::to_string(held.size()) +
                                 " held flags");
+  if (!elements.empty() && elements.size() != tetrahedra.size())
+    throw std::invalid_argument("LaplaceSystem: " + std::to_string(tetrahedra.size()) + " tetrahedra but " +
+                                std::to_string(elements.size()) + " elements");
   std::vector<char> anchored = held;  // held, or with a diagonal term of its own
   for (std::size_t a = 0; a < diagonal.size(); ++a) anchored[a] = anchored[a] || diagonal[a] > 0;
-  if (mass_shift == 0 && !pieces_without_held_node(nodes.size(), tetrahedra, anchored).empty())
+  // (The connectivity walk is skipped for the mesh and anchors it last passed.)
+  const bool same_tetrahedra = ready_ && tetrahedra == factorised_tetrahedra_;
+  const bool checked = same_tetrahedra && anchored == checked_anchored_;
+  if (mass_shift == 0 && !checked && !pieces_without_held_node(nodes.size(), tetrahedra, anchored).empty())
     throw std::runtime_error("LaplaceSystem: the Laplacian is singular: a fluid region has no node held at p = 0 "
                              "(no free surface, no outflow)");
   auto start = std::chrono::steady_clock::now();
-  if (ready_ && nodes == factorised_nodes_ && tetrahedra == factorised_tetrahedra_ && held == factorised_held_ &&
-      weights == factorised_weights_ && mass_shift == factorised_shift_ && diagonal == factorised_diagonal_ && !multigrid_stale_) {
+  if (same_tetrahedra && nodes == factorised_nodes_ && held == factorised_held_ && weights == factorised_weights_ &&
+      mass_shift == factorised_shift_ && diagonal == factorised_diagonal_ && !multigrid_stale_) {
     timings_ = Timings{};  // the same matrix: the factor stands
     return;
   }
@@ -113,7 +121,7 @@ void LaplaceSystem::assemble(const std::vector<Eigen::Vector3d>& nodes, const st
   // nodes: when both are as at the last assembly (the nodes have only
   // moved), the values are summed straight into the stored pattern, with no
   // triplets to sort.
-  const bool same_structure = ready_ && tetrahedra == factorised_tetrahedra_ && held == factorised_held_;
+  const bool same_structure = same_tetrahedra && held == factorised_held_;
   ready_ = false;
   if (!same_structure) {
     unknown_of_node_.assign(nodes.size(), -1);
@@ -133,35 +141,59 @@ void LaplaceSystem::assemble(const std::vector<Eigen::Vector3d>& nodes, const st
     return;
   }
 
-  // Every entry of every tetrahedron: (tetrahedron, a, b, row, column, value),
-  // column −1 for a held node.
-  auto for_each_entry = [&](auto&& use) {
-    for (std::size_t index = 0; index < tetrahedra.size(); ++index) {
-      const auto& t = tetrahedra[index];
-      const double weight = weights.empty() ? 1.0 : weights[index];
-      const P1Tetrahedron e = p1_tetrahedron({nodes[static_cast<std::size_t>(t[0])], nodes[static_cast<std::size_t>(t[1])],
-                                              nodes[static_cast<std::size_t>(t[2])], nodes[static_cast<std::size_t>(t[3])]});
-      for (int a = 0; a < 4; ++a) {
-        const int row = unknown_of_node_[static_cast<std::size_t>(t[a])];
-        if (row < 0) continue;
-        for (int b = 0; b < 4; ++b)
-          use(index, a, b, row, unknown_of_node_[static_cast<std::size_t>(t[b])],
+  // Every entry of tetrahedron `index`: (a, b, row, column, value), column
+  // −1 for a held node; `wanted(row, column)` first, so that only the
+  // entries wanted are computed.
+  auto entries_of = [&](std::size_t index, auto&& wanted, auto&& use) {
+    const auto& t = tetrahedra[index];
+    const double weight = weights.empty() ? 1.0 : weights[index];
+    const P1Tetrahedron e = !elements.empty()
+                                ? elements[index]
+                                : p1_tetrahedron({nodes[static_cast<std::size_t>(t[0])], nodes[static_cast<std::size_t>(t[1])],
+                                                  nodes[static_cast<std::size_t>(t[2])], nodes[static_cast<std::size_t>(t[3])]});
+    for (int a = 0; a < 4; ++a) {
+      const int row = unknown_of_node_[static_cast<std::size_t>(t[a])];
+      if (row < 0) continue;
+      for (int b = 0; b < 4; ++b) {
+        const int column = unknown_of_node_[static_cast<std::size_t>(t[b])];
+        if (wanted(row, column))
+          use(a, b, row, column,
               weight * e.volume * e.gradient.row(a).dot(e.gradient.row(b)) + (a == b ? mass_shift * e.volume / 4 : 0.0));
       }
     }
+  };
+  auto for_each_entry = [&](auto&& use) {
+    for (std::size_t index = 0; index < tetrahedra.size(); ++index)
+      entries_of(
+          index, [](int, int) { return true; },
+          [&](int a, int b, int row, int column, double value) { use(index, a, b, row, column, value); });
   };
   // Upper triangle only (CHOLMOD reads a symmetric matrix from one half);
   // the entries between unknowns and held nodes kept aside.
   auto& k = sparse_->matrix;
   if (same_structure) {
-    std::fill(k.valuePtr(), k.valuePtr() + k.nonZeros(), 0.0);
-    std::size_t coupling = 0;
-    for_each_entry([&](std::size_t index, int a, int b, int row, int column, double value) {
-      if (column < 0) {
-        held_coupling_value_[coupling++] = value;
-        return;
+    // Each thread sums the columns of its block of unknowns (and writes the
+    // held couplings of its rows), walking the tetrahedra in order: the sums
+    // of one thread, to the bit (thread_blocks.hpp).
+    double* values = k.valuePtr();
+    const int* column_start = k.outerIndexPtr();
+    for_each_thread_block(static_cast<std::size_t>(n), [&](const ThreadBlock& block) {
+      std::fill(values + column_start[block.first], values + column_start[block.last], 0.0);
+      for (std::size_t index = 0; index < tetrahedra.size(); ++index) {
+        const auto& t = tetrahedra[index];
+        bool mine = false;
+        for (int a : t) mine = mine || block.owns(unknown_of_node_[static_cast<std::size_t>(a)]);
+        if (!mine) continue;
+        entries_of(
+            index, [&](int row, int column) { return column < 0 ? block.owns(row) : column >= row && block.owns(column); },
+            [&](int a, int b, int, int column, double value) {
+              const int slot = slots_[16 * index + static_cast<std::size_t>(4 * a + b)];
+              if (column < 0)
+                held_coupling_value_[static_cast<std::size_t>(-2 - slot)] = value;
+              else
+                values[slot] += value;
+            });
       }
-      if (column >= row) k.valuePtr()[slots_[16 * index + static_cast<std::size_t>(4 * a + b)]] += value;
     });
   } else {
     std::vector<Eigen::Triplet<double>> entries;
@@ -182,9 +214,15 @@ void LaplaceSystem::assemble(const std::vector<Eigen::Vector3d>& nodes, const st
     k.setFromTriplets(entries.begin(), entries.end());
     k.makeCompressed();
     // Where each (tetrahedron, a, b) entry of the upper triangle lives: in
-    // column `column`, at the position of `row` among its sorted rows.
+    // column `column`, at the position of `row` among its sorted rows; for
+    // an entry against a held node, −2 − its place among the couplings.
     slots_.assign(16 * tetrahedra.size(), -1);
+    int coupling = 0;
     for_each_entry([&](std::size_t index, int a, int b, int row, int column, double) {
+      if (column < 0) {
+        slots_[16 * index + static_cast<std::size_t>(4 * a + b)] = -2 - coupling++;
+        return;
+      }
       if (column < row) return;
       const int* first = k.innerIndexPtr() + k.outerIndexPtr()[column];
       const int* last = k.innerIndexPtr() + k.outerIndexPtr()[column + 1];
@@ -198,7 +236,11 @@ void LaplaceSystem::assemble(const std::vector<Eigen::Vector3d>& nodes, const st
   timings_.assemble_s = seconds_since(start);
   auto remember = [&] {
     factorised_nodes_ = nodes;
-    factorised_tetrahedra_ = tetrahedra;
+    if (!same_structure) factorised_tetrahedra_ = tetrahedra;
+    if (mass_shift == 0)
+      checked_anchored_ = anchored;
+    else
+      checked_anchored_.clear();
     factorised_held_ = held;
     factorised_weights_ = weights;
     factorised_shift_ = mass_shift;
@@ -210,7 +252,28 @@ void LaplaceSystem::assemble(const std::vector<Eigen::Vector3d>& nodes, const st
     factorise_cholesky(same_structure);
   } else {
     start = std::chrono::steady_clock::now();
-    sparse_->symmetric = k.selfadjointView<Eigen::Upper>();
+    auto& symmetric = sparse_->symmetric;
+    auto& mirror = sparse_->mirror;
+    if (same_structure && mirror.size() == static_cast<std::size_t>(symmetric.nonZeros())) {
+      // Both halves from the upper one, entry by entry, into the pattern
+      // they already have (what selfadjointView would copy).
+      const double* upper = k.valuePtr();
+      double* both = symmetric.valuePtr();
+      for_each_thread_block(mirror.size(), [&](const ThreadBlock& block) {
+        for (int q = block.first; q < block.last; ++q) both[q] = upper[mirror[static_cast<std::size_t>(q)]];
+      });
+    } else {
+      symmetric = k.selfadjointView<Eigen::Upper>();
+      mirror.resize(static_cast<std::size_t>(symmetric.nonZeros()));
+      for (int i = 0; i < symmetric.rows(); ++i)
+        for (int q = symmetric.outerIndexPtr()[i]; q < symmetric.outerIndexPtr()[i + 1]; ++q) {
+          const int j = symmetric.innerIndexPtr()[q];
+          const int row = std::min(i, j), column = std::max(i, j);  // (row, column) of the upper triangle
+          const int* first = k.innerIndexPtr() + k.outerIndexPtr()[column];
+          const int* last = k.innerIndexPtr() + k.outerIndexPtr()[column + 1];
+          mirror[static_cast<std::size_t>(q)] = static_cast<int>(std::lower_bound(first, last, row) - k.innerIndexPtr());
+        }
+    }
     bool preconditioned = true;
     if (solver_ == LinearSolver::conjugate_gradients) {
       sparse_->cg.compute(sparse_->symmetric);  // the Jacobi preconditioner

@@ -21,6 +21,8 @@
 // since the last factorisation (a fixed, Eulerian mesh), when the factor is
 // reused as is.
 
+#include "p1_tetrahedron.hpp"
+
 #include <Eigen/Core>
 
 #include <array>
@@ -59,8 +61,11 @@ public:
   // constant).
   // diagonal: per node, added to A_aa (empty: none; a Robin boundary term,
   // lumped); a piece with such a node is not singular.
-  void assemble(const std::vector<Eigen::Vector3d>& nodes, const std::vector<std::array<int, 4>>& tetrahedra, const std::vector<char>& held,
-                const std::vector<double>& weights = {}, double mass_shift = 0, const std::vector<double>& diagonal = {});
+  // elements: per tetrahedron, its P1 volume and gradients at `nodes`, where
+  // the caller has them already (empty: computed here).
+  void assemble(const std::vector<Eigen::Vector3d>& nodes, const std::vector<std::array<int, 4>>& tetrahedra,
+                const std::vector<char>& held, const std::vector<double>& weights = {}, double mass_shift = 0,
+                const std::vector<double>& diagonal = {}, const std::vector<P1Tetrahedron>& elements = {});
 
   // x with A·x = rhs at the unknown nodes (rhs per node, in the units of
   // A·x; entries of held and mesh-free nodes are ignored) and x =
@@ -104,7 +109,9 @@ private:
   std::vector<int> held_coupling_row_, held_coupling_node_;
   std::vector<double> held_coupling_value_;
   std::vector<int> unknown_node_;     // node of each unknown
-  std::vector<int> slots_;            // per tetrahedron, 16: where its (a, b) entry sits in the matrix (−1: none)
+  // Per tetrahedron, 16: where its (a, b) entry sits in the matrix (−1: none;
+  // −2 − q: the held coupling q).
+  std::vector<int> slots_;
   std::vector<int> pattern_outer_, pattern_inner_;  // of the factorised matrix
   // What the current factor was computed from.
   std::vector<Eigen::Vector3d> factorised_nodes_;
@@ -113,6 +120,7 @@ private:
   std::vector<double> factorised_weights_;
   double factorised_shift_ = 0;
   std::vector<double> factorised_diagonal_;
+  std::vector<char> checked_anchored_;  // held or with a diagonal term, when factorised_tetrahedra_ passed the singularity check
   int analyses_ = 0, factorisations_ = 0, multigrid_builds_ = 0;
   int multigrid_baseline_ = 0;    // iterations of the first solve with the present hierarchy
   bool multigrid_stale_ = false;  // a later solve took half as many more: rebuild
