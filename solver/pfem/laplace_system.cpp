@@ -171,6 +171,13 @@ void LaplaceSystem::assemble(const std::vector<Eigen::Vector3d>& nodes, const st
   // Upper triangle only (CHOLMOD reads a symmetric matrix from one half);
   // the entries between unknowns and held nodes kept aside.
   auto& k = sparse_->matrix;
+  // Where entry (row, column), row ≤ column, sits in k's values: in column
+  // `column`, at the position of `row` among its sorted rows.
+  auto upper_index = [&k](int row, int column) {
+    const int* first = k.innerIndexPtr() + k.outerIndexPtr()[column];
+    const int* last = k.innerIndexPtr() + k.outerIndexPtr()[column + 1];
+    return static_cast<int>(std::lower_bound(first, last, row) - k.innerIndexPtr());
+  };
   if (same_structure) {
     // Each thread sums the columns of its block of unknowns (and writes the
     // held couplings of its rows), walking the tetrahedra in order: the sums
@@ -213,8 +220,7 @@ void LaplaceSystem::assemble(const std::vector<Eigen::Vector3d>& nodes, const st
     k.resize(n, n);
     k.setFromTriplets(entries.begin(), entries.end());
     k.makeCompressed();
-    // Where each (tetrahedron, a, b) entry of the upper triangle lives: in
-    // column `column`, at the position of `row` among its sorted rows; for
+    // Where each (tetrahedron, a, b) entry of the upper triangle lives; for
     // an entry against a held node, −2 − its place among the couplings.
     slots_.assign(16 * tetrahedra.size(), -1);
     int coupling = 0;
@@ -223,10 +229,7 @@ void LaplaceSystem::assemble(const std::vector<Eigen::Vector3d>& nodes, const st
         slots_[16 * index + static_cast<std::size_t>(4 * a + b)] = -2 - coupling++;
         return;
       }
-      if (column < row) return;
-      const int* first = k.innerIndexPtr() + k.outerIndexPtr()[column];
-      const int* last = k.innerIndexPtr() + k.outerIndexPtr()[column + 1];
-      slots_[16 * index + static_cast<std::size_t>(4 * a + b)] = static_cast<int>(std::lower_bound(first, last, row) - k.innerIndexPtr());
+      if (column >= row) slots_[16 * index + static_cast<std::size_t>(4 * a + b)] = upper_index(row, column);
     });
   }
   for (std::size_t a = 0; a < diagonal.size(); ++a) {
@@ -268,10 +271,7 @@ void LaplaceSystem::assemble(const std::vector<Eigen::Vector3d>& nodes, const st
       for (int i = 0; i < symmetric.rows(); ++i)
         for (int q = symmetric.outerIndexPtr()[i]; q < symmetric.outerIndexPtr()[i + 1]; ++q) {
           const int j = symmetric.innerIndexPtr()[q];
-          const int row = std::min(i, j), column = std::max(i, j);  // (row, column) of the upper triangle
-          const int* first = k.innerIndexPtr() + k.outerIndexPtr()[column];
-          const int* last = k.innerIndexPtr() + k.outerIndexPtr()[column + 1];
-          mirror[static_cast<std::size_t>(q)] = static_cast<int>(std::lower_bound(first, last, row) - k.innerIndexPtr());
+          mirror[static_cast<std::size_t>(q)] = upper_index(std::min(i, j), std::max(i, j));
         }
     }
     bool preconditioned = true;
