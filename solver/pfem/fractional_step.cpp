@@ -125,8 +125,10 @@ void FractionalStep::explicit_terms(const FluidNodes& nodes, const geometry::Alp
   convection_.assign(n, zero);  // N
   viscosity_.resize(elements_.size());
   convective_speed_.resize(elements_.size());
-  convective_rate_.assign(elements_.size(), zero);
-  convective_mean_.assign(elements_.size(), zero);
+  // c̄ and (c̄·∇)u only where something convects: only fixed nodes do.
+  const std::size_t convecting = nodes.fixed.empty() ? 0 : elements_.size();
+  convective_rate_.assign(convecting, zero);
+  convective_mean_.assign(convecting, zero);
   // Each thread sums into the nodes of its block (thread_blocks.hpp); the
   // tetrahedron's own values and the extremes come from the thread that
   // owns its first node.
@@ -161,8 +163,10 @@ void FractionalStep::explicit_terms(const FluidNodes& nodes, const geometry::Alp
         mine.any_convects = mine.any_convects || convects;
         viscosity_[e] = mu;
         convective_speed_[e] = convective_sum.norm() / 4;
-        convective_mean_[e] = convective_sum / 4;
-        if (convects) convective_rate_[e] = velocity_gradient * convective_mean_[e];  // (c̄·∇)u on the element
+        if (convects) {
+          convective_mean_[e] = convective_sum / 4;
+          convective_rate_[e] = velocity_gradient * convective_mean_[e];  // (c̄·∇)u on the element
+        }
       }
 
       for (int a = 0; a < 4; ++a) {

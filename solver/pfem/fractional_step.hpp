@@ -177,7 +177,8 @@ private:
   std::vector<double> viscosity_, convective_speed_, weights_;  // per tetrahedron
   std::vector<Eigen::Vector3d> forces_, pressure_forces_, predicted_, projection_, surface_weight_;
   std::vector<Eigen::Vector3d> convection_, wall_momentum_;  // per node: the explicit convection and its stabilisation (N); wall_momentum()
-  std::vector<Eigen::Vector3d> convective_mean_, convective_rate_, convective_projection_;  // c̄ and (c̄·∇)u per tetrahedron, Π_c per node
+  std::vector<Eigen::Vector3d> convective_mean_, convective_rate_,
+      convective_projection_;  // c̄ and (c̄·∇)u per tetrahedron (none without fixed nodes), Π_c per node
   std::optional<double> volume_rate_target_;
   double free_surface_distance_ = 0;
 };
