@@ -147,18 +147,24 @@ void LaplaceSystem::assemble(const std::vector<Eigen::Vector3d>& nodes, const st
   auto entries_of = [&](std::size_t index, auto&& wanted, auto&& use) {
     const auto& t = tetrahedra[index];
     const double weight = weights.empty() ? 1.0 : weights[index];
-    const P1Tetrahedron e = !elements.empty()
-                                ? elements[index]
-                                : p1_tetrahedron({nodes[static_cast<std::size_t>(t[0])], nodes[static_cast<std::size_t>(t[1])],
-                                                  nodes[static_cast<std::size_t>(t[2])], nodes[static_cast<std::size_t>(t[3])]});
+    P1Tetrahedron computed;
+    const P1Tetrahedron* e = &computed;
+    if (elements.empty())
+      computed = p1_tetrahedron({nodes[static_cast<std::size_t>(t[0])], nodes[static_cast<std::size_t>(t[1])],
+                                 nodes[static_cast<std::size_t>(t[2])], nodes[static_cast<std::size_t>(t[3])]});
+    else
+      e = &elements[index];
+    std::array<int, 4> unknown{};
+    for (int a = 0; a < 4; ++a)
+      unknown[static_cast<std::size_t>(a)] = unknown_of_node_[static_cast<std::size_t>(t[static_cast<std::size_t>(a)])];
     for (int a = 0; a < 4; ++a) {
-      const int row = unknown_of_node_[static_cast<std::size_t>(t[a])];
+      const int row = unknown[static_cast<std::size_t>(a)];
       if (row < 0) continue;
       for (int b = 0; b < 4; ++b) {
-        const int column = unknown_of_node_[static_cast<std::size_t>(t[b])];
+        const int column = unknown[static_cast<std::size_t>(b)];
         if (wanted(row, column))
           use(a, b, row, column,
-              weight * e.volume * e.gradient.row(a).dot(e.gradient.row(b)) + (a == b ? mass_shift * e.volume / 4 : 0.0));
+              weight * e->volume * e->gradient.row(a).dot(e->gradient.row(b)) + (a == b ? mass_shift * e->volume / 4 : 0.0));
       }
     }
   };
