@@ -32,6 +32,7 @@ millsim_test(kernels_verification_tests verification kernels/motion_integration_
 millsim_test(geometry_unit_tests unit geometry/alpha_mesh_test.cpp geometry/box_mesh_test.cpp geometry/hig5_mill_test.cpp geometry/stl_file_test.cpp)
 millsim_test(solver_unit_tests unit
   solver/atomic_file_test.cpp
+  solver/fluid_threads_test.cpp
   solver/insertion_test.cpp
   solver/mesh_upload_test.cpp
   solver/results_writer_test.cpp

@@ -1,0 +1,89 @@
+// The fluid step's element loops and assemblies run on every OpenMP thread
+// with the serial sums to the bit (solver/pfem/thread_blocks.hpp): each
+// node and matrix entry receives its terms in the order of one thread. So
+// steps on one thread and on two must agree exactly, not to a tolerance:
+// any difference means a sum changed its order (or a race).
+
+#include "solver/pfem/fractional_step.hpp"
+#include "tests/verification/fluid_lattice.hpp"
+
+#include <gtest/gtest.h>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include <cmath>
+#include <random>
+
+namespace millsim::pfem {
+namespace {
+
+// A 17³ lattice (4 913 nodes: above the size from which the loops split
+// between threads) of jittered water nodes, no-slip walls on the sides and
+// the floor, open at the top; the lower half fixed (Eulerian, so that the
+// convection and its stabilisation run), the rest moving; a swirl of up to
+// 1 cm/s.
+FluidNodes swirling_box()
+{
+  const int n = 17;
+  const double h = 1e-3;
+  testing::FluidLattice lattice({n, n, n}, h);
+  FluidNodes nodes = lattice.nodes;
+  nodes.fixed.assign(nodes.size(), 0);
+  std::mt19937_64 random(7);
+  std::uniform_real_distribution<double> jitter(-0.2 * h, 0.2 * h);
+  for (std::size_t a = 0; a < nodes.size(); ++a) {
+    const testing::LatticeNode p = lattice.at(a);
+    const bool wall = p.i == 0 || p.j == 0 || p.k == 0 || p.i == n - 1 || p.j == n - 1;
+    nodes.wall[a] = wall;
+    nodes.fixed[a] = p.k < n / 2;
+    if (wall) continue;
+    nodes.position[a] += Eigen::Vector3d(jitter(random), jitter(random), jitter(random));
+    const Eigen::Vector3d x = nodes.position[a] / (n * h);
+    nodes.velocity[a] = 0.01 * Eigen::Vector3d(std::sin(M_PI * x.y()), std::sin(M_PI * x.z()), std::sin(M_PI * x.x()));
+  }
+  return nodes;
+}
+
+FluidNodes three_steps(int threads)
+{
+#ifdef _OPENMP
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(threads);
+#endif
+  FluidNodes nodes = swirling_box();
+  const geometry::AlphaMesh mesh = geometry::alpha_mesh(nodes.position, std::vector<double>(nodes.size(), 1e-3), 1.3);
+  FractionalStep step;
+  step.set_free_surface_distance(0.5);  // the scenes' weak free surface
+  for (int s = 0; s < 3; ++s)
+    step.advance(nodes, mesh, Fluid::cross(1480, 1.498, 0.006, 0.579, 1.331), Eigen::Vector3d(0, 0, -9.81), 1e-4);
+#ifdef _OPENMP
+  omp_set_num_threads(before);
+#endif
+  return nodes;
+}
+
+TEST(FluidThreads, ThreeStepsOnOneThreadAndOnTwoAgreeToTheBit)
+{
+#ifndef _OPENMP
+  GTEST_SKIP() << "a build without OpenMP has one thread only";
+#endif
+  const FluidNodes one = three_steps(1), two = three_steps(2);
+  const FluidNodes start = swirling_box();
+  ASSERT_EQ(one.size(), two.size());
+  std::size_t moved = 0, pressed = 0;
+  for (std::size_t a = 0; a < one.size(); ++a) {
+    EXPECT_EQ(one.position[a], two.position[a]) << "node " << a;
+    EXPECT_EQ(one.velocity[a], two.velocity[a]) << "node " << a;
+    EXPECT_EQ(one.pressure[a], two.pressure[a]) << "node " << a;
+    moved += one.position[a] != start.position[a];
+    pressed += one.pressure[a] != 0;
+  }
+  // Guards against agreeing on a fluid where nothing happens.
+  EXPECT_GT(moved, one.size() / 4);
+  EXPECT_GT(pressed, one.size() / 2);
+}
+
+}  // namespace
+}  // namespace millsim::pfem
