@@ -66,6 +66,19 @@ namespace {
 // Where the iterative solves stop: |b − A·x| ≤ 1e-10·|b|.
 constexpr double relative_tolerance = 1e-10;
 
+// Up to this many unknowns CHOLMOD's factor fits comfortably and costs
+// about what a few hundred multigrid iterations do (at 1e5 nodes: 2.0 s to
+// factorise against 17 ms per iteration, docs/performance.md).
+constexpr int direct_unknowns = 100000;
+// There, a multigrid solve that has not converged after this many
+// iterations (17–34 on good meshes of 4e3 to 1e5 nodes; 84 at 1e6) is
+// handed to CHOLMOD. When the hierarchy was built for that very matrix, it
+// is not working on it (the flat slivers of a remeshed lattice: 500–970
+// iterations in the dam break at a/20), and the next direct_spell
+// assemblies are factorised directly before the multigrid is tried again.
+constexpr int stalled_iterations = 200;
+constexpr int direct_spell = 50;
+
 double seconds_since(std::chrono::steady_clock::time_point start)
 {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -257,8 +270,13 @@ void LaplaceSystem::assemble(const std::vector<Eigen::Vector3d>& nodes, const st
     ready_ = true;
   };
 
-  if (solver_ == LinearSolver::cholesky) {
+  if (direct_assemblies_left_ > 0) --direct_assemblies_left_;
+  if (solver_ == LinearSolver::cholesky || direct_assemblies_left_ > 0) {
     factorise_cholesky(same_structure);
+    // The iterative solver's matrix and hierarchy are not kept up with k
+    // meanwhile: both are rebuilt when it takes over again.
+    sparse_->mirror.clear();
+    multigrid_stale_ = solver_ == LinearSolver::multigrid;
   } else {
     start = std::chrono::steady_clock::now();
     auto& symmetric = sparse_->symmetric;
@@ -381,8 +399,13 @@ std::vector<double> LaplaceSystem::solve(const std::vector<double>& rhs, const s
     const Eigen::Map<const Eigen::VectorXd> right(b.data(), static_cast<Eigen::Index>(b.size()));
     Eigen::VectorXd solution;
     bool converged = false;
+    bool fresh_hierarchy = false;  // the first solve with the present hierarchy
     if (solver_ == LinearSolver::multigrid) {
-      const int limit = sparse_->iteration_limit > 0 ? sparse_->iteration_limit : 2 * static_cast<int>(b.size());
+      fresh_hierarchy = multigrid_baseline_ == 0;
+      const int n = static_cast<int>(b.size());
+      const int limit = sparse_->iteration_limit > 0 ? sparse_->iteration_limit
+                        : n <= direct_unknowns       ? stalled_iterations
+                                                     : 2 * n;
       solution = std::move(start_at);
       const int iterations = sparse_->multigrid.solve(sparse_->symmetric, right, solution, relative_tolerance, limit, converged);
       timings_.iterations += iterations;
@@ -402,9 +425,12 @@ std::vector<double> LaplaceSystem::solve(const std::vector<double>& rhs, const s
     }
     // Not converged within the iteration limit (an ill-conditioned mesh:
     // slivers): factorise this matrix and solve directly, now and for the
-    // other solves until the next assembly.
+    // other solves until the next assembly (and, for a multigrid that
+    // stalled with a hierarchy built for this matrix, for the next
+    // direct_spell assemblies; a stale one is rebuilt instead).
     factorise_cholesky(false);
     ++timings_.fallbacks;
+    if (fresh_hierarchy && static_cast<int>(b.size()) <= direct_unknowns) direct_assemblies_left_ = direct_spell + 1;
   }
   cholmod_dense bd{};
   bd.nrow = b.size();

@@ -123,6 +123,7 @@ private:
   std::vector<char> checked_anchored_;  // held or with a diagonal term, when factorised_tetrahedra_ passed the singularity check
   int analyses_ = 0, factorisations_ = 0, multigrid_builds_ = 0;
   int multigrid_baseline_ = 0;    // iterations of the first solve with the present hierarchy
+  int direct_assemblies_left_ = 0;  // after a multigrid stall: assemblies still factorised by CHOLMOD
   bool multigrid_stale_ = false;  // a later solve took half as many more: rebuild
   Timings timings_;
 };
