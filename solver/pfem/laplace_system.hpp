@@ -72,12 +72,14 @@ public:
   // held_values at the held nodes (per node; empty: 0), 0 at mesh-free ones.
   // guess: per node, where conjugate gradients start (empty: 0; the
   // Cholesky solve ignores it). Conjugate gradients that do not converge
-  // within Eigen's limit (twice the unknowns) fall back to CHOLMOD for this
-  // matrix (counted in last_timings().fallbacks).
+  // within Eigen's limit (twice the unknowns; the multigrid's: 200 up to 1e5
+  // unknowns) fall back to CHOLMOD for this matrix (counted in
+  // last_timings().fallbacks); a multigrid that stalls with a hierarchy
+  // built for this matrix leaves the next 50 assemblies to CHOLMOD too.
   std::vector<double> solve(const std::vector<double>& rhs, const std::vector<double>& held_values = {},
                             const std::vector<double>& guess = {});
 
-  // Conjugate gradients' iteration limit (default: Eigen's, twice the unknowns).
+  // Conjugate gradients' iteration limit (default: as for solve()).
   void set_iteration_limit(int iterations);
 
   int unknowns() const { return static_cast<int>(unknown_node_.size()); }
