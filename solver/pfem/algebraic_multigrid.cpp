@@ -1,10 +1,7 @@
 #include "algebraic_multigrid.hpp"
+#include "thread_blocks.hpp"
 
 #include <Eigen/Eigenvalues>
-
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 #include <algorithm>
 #include <cmath>
@@ -17,26 +14,6 @@ namespace millsim::pfem {
 namespace {
 
 using Matrix = AlgebraicMultigrid::Matrix;
-
-#ifdef _OPENMP
-int omp_threads()
-{
-  return omp_get_num_threads();
-}
-int omp_thread()
-{
-  return omp_get_thread_num();
-}
-#else
-int omp_threads()
-{
-  return 1;
-}
-int omp_thread()
-{
-  return 0;
-}
-#endif
 
 // Couplings weaker than θ·√(a_ii·a_jj) do not join aggregates, θ = 0.08
 // on the finest level and halved on each coarser one (Vaněk et al.): the
@@ -194,28 +171,14 @@ Matrix multiply(const Matrix& left, const Matrix& right)
   const double *l_value = left.valuePtr(), *r_value = right.valuePtr();
   Matrix product(rows, static_cast<Eigen::Index>(columns));
   int* outer = product.outerIndexPtr();  // per row its count first, then the offsets
-  std::vector<std::vector<int>> inner_of;
-  std::vector<std::vector<double>> values_of;
-#ifdef _OPENMP
-#pragma omp parallel
-#endif
-  {
-#ifdef _OPENMP
-#pragma omp single
-#endif
-    {
-      inner_of.resize(static_cast<std::size_t>(omp_threads()));
-      values_of.resize(inner_of.size());
-    }
-    const auto threads = static_cast<int>(inner_of.size());
-    const int thread = omp_thread();
-    const int first = static_cast<int>(static_cast<long long>(rows) * thread / threads);
-    const int last = static_cast<int>(static_cast<long long>(rows) * (thread + 1) / threads);
+  std::vector<std::vector<int>> inner_of(static_cast<std::size_t>(host_threads()));
+  std::vector<std::vector<double>> values_of(inner_of.size());
+  for_each_thread_block(static_cast<std::size_t>(rows), [&](const ThreadBlock& block) {
     std::vector<double> sum(columns, 0.0);
     std::vector<int> seen(columns, -1);
-    std::vector<int>& inner = inner_of[static_cast<std::size_t>(thread)];
-    std::vector<double>& values = values_of[static_cast<std::size_t>(thread)];
-    for (int i = first; i < last; ++i) {
+    std::vector<int>& inner = inner_of[static_cast<std::size_t>(block.thread)];
+    std::vector<double>& values = values_of[static_cast<std::size_t>(block.thread)];
+    for (int i = block.first; i < block.last; ++i) {
       const std::size_t row_start = inner.size();
       for (int a = l_outer[i]; a < l_outer[i + 1]; ++a) {
         const double l = l_value[a];
@@ -234,7 +197,7 @@ Matrix multiply(const Matrix& left, const Matrix& right)
       for (std::size_t at = row_start; at < inner.size(); ++at) values.push_back(sum[static_cast<std::size_t>(inner[at])]);
       outer[i + 1] = static_cast<int>(inner.size() - row_start);
     }
-  }
+  });
   outer[0] = 0;
   for (int i = 0; i < rows; ++i) outer[i + 1] += outer[i];
   product.resizeNonZeros(outer[rows]);
@@ -340,15 +303,14 @@ void AlgebraicMultigrid::smooth(const Level& l, bool pre) const
     l.x = l.d;
   else
     l.x += l.d;
-  for (int k = 1; k <= degree_; ++k) {
-    if (k == degree_ && !pre) break;  // the last residual only feeds the restriction
+  for (int k = 1; k < degree_; ++k) {
     l.r.noalias() -= l.a * l.d;
-    if (k == degree_) break;
     const double rho_next = 1 / (2 * sigma - rho);
     l.d = (rho_next * rho) * l.d + (2 * rho_next / half_width) * l.inverse_diagonal.cwiseProduct(l.r);
     l.x += l.d;
     rho = rho_next;
   }
+  if (pre) l.r.noalias() -= l.a * l.d;  // the last residual only feeds the restriction
 }
 
 void AlgebraicMultigrid::apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) const
