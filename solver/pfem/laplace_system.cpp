@@ -1,6 +1,7 @@
 #include "laplace_system.hpp"
 
 #include "algebraic_multigrid.hpp"
+#include "blas_threads.hpp"
 #include "p1_tetrahedron.hpp"
 #include "thread_blocks.hpp"
 
@@ -358,6 +359,11 @@ void LaplaceSystem::factorise_cholesky(bool same_structure)
     ++analyses_;
   }
   timings_.analyse_s += seconds_since(start);
+  // The BLAS runs on as many threads as the host loops (--threads; one in
+  // the Serial build). Left alone, OpenBLAS takes every core whatever the
+  // run was given, and its idle threads yield against the run's.
+  const int threads = host_threads();
+  if (blas_threads() != threads) set_blas_threads(threads);
   start = std::chrono::steady_clock::now();
   cholmod_factorize(&a, cholmod_->factor, &c);
   timings_.factorise_s += seconds_since(start);

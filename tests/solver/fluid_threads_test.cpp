@@ -5,7 +5,9 @@
 // any difference means a sum changed its order (or a race).
 
 #include "kernels/types.hpp"
+#include "solver/pfem/blas_threads.hpp"
 #include "solver/pfem/fractional_step.hpp"
+#include "solver/pfem/laplace_system.hpp"
 #include "solver/pfem/thread_blocks.hpp"
 #include "tests/verification/fluid_lattice.hpp"
 
@@ -100,6 +102,25 @@ TEST(FluidThreads, HostLoopsRunOnTheKernelsThreadCount)
   EXPECT_EQ(host_threads(), execution_space_concurrency());
 #endif
   EXPECT_EQ(host_threads(), host_loop_threads());
+}
+
+// CHOLMOD's factorisation runs the BLAS on the host loops' thread count,
+// whatever count the BLAS had before: OpenBLAS's own report after one
+// factorisation, the BLAS set to one thread more than the host loops first.
+TEST(FluidThreads, CholeskyRunsTheBlasOnTheHostLoopsThreadCount)
+{
+  if (blas_threads() == 0) GTEST_SKIP() << "the BLAS loaded is not OpenBLAS: its threads are its own";
+  const int other = host_threads() + 1;
+  ASSERT_TRUE(set_blas_threads(other));
+  ASSERT_EQ(blas_threads(), other);  // OpenBLAS took the count
+  FluidNodes nodes = swirling_box();
+  const geometry::AlphaMesh mesh = geometry::alpha_mesh(nodes.position, std::vector<double>(nodes.size(), 1e-3), 1.3);
+  std::vector<char> held(nodes.size(), 0);
+  held[0] = 1;
+  LaplaceSystem system(LinearSolver::cholesky);
+  system.assemble(nodes.position, mesh.tetrahedra, held);
+  EXPECT_EQ(blas_threads(), host_threads());
+  EXPECT_EQ(system.factorisations(), 1);
 }
 
 }  // namespace
