@@ -5,6 +5,7 @@ add_library(millsim_kernels STATIC
   mesh_contact.cpp
   motion_integration.cpp
   particle_growth.cpp
+  state_gather.cpp
   state_diagnostics.cpp
 )
 target_include_directories(millsim_kernels PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,5 +1,8 @@
 #include "particle_transfer.hpp"
 
+#include "kernels/state_gather.hpp"
+
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <type_traits>
@@ -47,45 +50,53 @@ ParticleState upload_particles(const InitialParticles& initial)
 
 namespace {
 
-// Row of each id: the inverse of the device order.
-std::vector<std::size_t> rows_by_id(const ParticleState& state)
+// What the deferred fields of one snapshot share: the row of each id, and
+// one block of gathered rows on the device per width.
+struct FrameRows {
+  View<int*> row;      // row(id): where the state holds that id
+  View<Real**> vectors;  // frame_block_rows × 3
+  View<Real**> scalars;  // frame_block_rows × 1
+  View<int*> integers;   // frame_block_rows
+};
+using SharedRows = std::shared_ptr<const FrameRows>;
+
+SharedRows frame_rows(const ParticleState& state)
 {
-  auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state.id);
-  std::vector<std::size_t> row(id.extent(0));
-  for (std::size_t i = 0; i < row.size(); ++i) row[static_cast<std::size_t>(id(i))] = i;
-  return row;
+  const std::size_t block = std::min(io::frame_block_rows, state.size());
+  FrameRows rows{View<int*>("millsim::frame_row_of_id", state.size()), View<Real**>("millsim::frame_vectors", block, 3),
+                 View<Real**>("millsim::frame_scalars", block, 1), View<int*>("millsim::frame_integers", block)};
+  rows_by_id(state.id, rows.row);
+  return std::make_shared<const FrameRows>(rows);
 }
 
-using Rows = std::shared_ptr<const std::vector<std::size_t>>;
-
-// Columns first .. first + width − 1 of a device view, in id order, on the host.
-template <class T, class ViewType>
-std::vector<T> gather(const ViewType& device, const std::vector<std::size_t>& row, std::size_t first, std::size_t width)
-{
-  auto host = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), device);
-  std::vector<T> values(row.size() * width);
-  for (std::size_t k = 0; k < row.size(); ++k) {
-    if constexpr (ViewType::rank == 1)
-      values[k] = static_cast<T>(host(row[k]));
-    else
-      for (std::size_t d = 0; d < width; ++d) values[width * k + d] = static_cast<T>(host(row[k], first + d));
-  }
-  return values;
-}
-
-// Columns first .. first + components − 1 of a field, gathered only when it
-// is written (io::Field::fill).
+// Columns first .. first + components − 1 of a field in id order, gathered a
+// block of rows at a time while the frame is written (io::Field::fill_rows):
+// no full-size copy of it on the device or the host.
 template <class ViewType>
-io::Field deferred_field(const char* name, const char* unit, const ViewType& device, const Rows& rows, int first = 0,
+io::Field deferred_field(const char* name, const char* unit, const ViewType& device, const SharedRows& rows, int first = 0,
                          int components = ViewType::rank == 1 ? 1 : 3)
 {
   io::Field field{name, unit, components, {}, {}, {}};
-  field.fill = [device, rows, first](io::Field& out) {
-    const auto width = static_cast<std::size_t>(out.components);
-    if constexpr (std::is_integral_v<typename ViewType::value_type>)
-      out.integers = gather<std::int32_t>(device, *rows, static_cast<std::size_t>(first), width);
-    else
-      out.values = gather<double>(device, *rows, static_cast<std::size_t>(first), width);
+  field.rows = rows->row.extent(0);
+  field.integer = std::is_integral_v<typename ViewType::value_type>;
+  field.fill_rows = [device, rows, first, components](std::size_t first_id, std::size_t count, io::Field& out) {
+    if constexpr (std::is_integral_v<typename ViewType::value_type>) {
+      gather_rows(device, rows->row, first_id, count, rows->integers);
+      const auto host = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), rows->integers);
+      out.integers.resize(count);
+      for (std::size_t k = 0; k < count; ++k) out.integers[k] = host(k);
+    } else {
+      const View<Real**>& block = components == 1 ? rows->scalars : rows->vectors;
+      if constexpr (ViewType::rank == 1)
+        gather_rows(device, rows->row, first_id, count, block);
+      else
+        gather_rows(device, first, rows->row, first_id, count, block);
+      const auto host = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), block);
+      const auto width = static_cast<std::size_t>(components);
+      out.values.resize(count * width);
+      for (std::size_t k = 0; k < count; ++k)
+        for (std::size_t c = 0; c < width; ++c) out.values[width * k + c] = host(k, c);
+    }
   };
   return field;
 }
@@ -94,10 +105,10 @@ io::Field deferred_field(const char* name, const char* unit, const ViewType& dev
 
 io::PointSet particle_snapshot(const ParticleState& state)
 {
-  const Rows rows = std::make_shared<const std::vector<std::size_t>>(rows_by_id(state));
+  const SharedRows rows = frame_rows(state);
   io::PointSet points;
   points.name = "particles";
-  points.positions = gather<double>(state.position, *rows, 0, 3);
+  points.deferred_positions = deferred_field("position", "m", state.position, rows);
   points.point_fields.push_back(deferred_field("velocity", "m/s", state.velocity, rows));
   points.point_fields.push_back(deferred_field("angular_velocity", "rad/s", state.angular_velocity, rows));
   points.point_fields.push_back(deferred_field("force", "N", state.force, rows));

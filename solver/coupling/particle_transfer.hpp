@@ -26,9 +26,9 @@ struct InitialParticles {
 ParticleState upload_particles(const InitialParticles& initial);
 
 // The particle fields that the results carry, in id order (the device order
-// changes when the contact search reorders). Positions are copied now; the
-// other fields are gathered one at a time while the frame is written, so the
-// state must not change before then.
+// changes when the contact search reorders). Every field, the positions
+// too, is gathered a block of rows at a time while the frame is written, so
+// the state must not change before then.
 io::PointSet particle_snapshot(const ParticleState& state);
 
 // The stable id of the particle at a device index (for error messages).

@@ -1,6 +1,8 @@
 #include "hdf5_file.hpp"
 
+#include <algorithm>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 namespace millsim::io {
@@ -38,6 +40,32 @@ void write_typed(hid_t parent, const std::string& name, const std::vector<T>& da
   Hdf5Handle set(H5Dcreate2(parent, name.c_str(), type, space.id(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose,
                  "create dataset " + name);
   if (!data.empty()) check_status(H5Dwrite(set.id(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), "write dataset " + name);
+  if (!unit.empty()) write_attribute(set.id(), "unit", unit);
+}
+
+template <class T>
+void write_typed_in_blocks(hid_t parent, const std::string& name, std::size_t rows, std::size_t columns, const std::string& unit,
+                           std::size_t block_rows, const RowProducer<T>& produce, hid_t type)
+{
+  if (columns == 0 || block_rows == 0) throw std::invalid_argument("HDF5: dataset " + name + " needs columns and blocks of rows");
+  const int rank = columns > 1 ? 2 : 1;
+  const hsize_t dims[2] = {static_cast<hsize_t>(rows), static_cast<hsize_t>(columns)};
+  Hdf5Handle file_space(H5Screate_simple(rank, dims, nullptr), H5Sclose, "create dataspace for " + name);
+  Hdf5Handle set(H5Dcreate2(parent, name.c_str(), type, file_space.id(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose,
+                 "create dataset " + name);
+  std::vector<T> buffer;
+  for (std::size_t first = 0; first < rows; first += block_rows) {
+    const std::size_t count = std::min(block_rows, rows - first);
+    buffer.clear();
+    produce(first, count, buffer);
+    if (buffer.size() != count * columns)
+      throw std::logic_error("HDF5: dataset " + name + ": a block of " + std::to_string(count) + " rows came with " +
+                             std::to_string(buffer.size()) + " values");
+    const hsize_t start[2] = {static_cast<hsize_t>(first), 0}, block[2] = {static_cast<hsize_t>(count), static_cast<hsize_t>(columns)};
+    check_status(H5Sselect_hyperslab(file_space.id(), H5S_SELECT_SET, start, nullptr, block, nullptr), "select rows of " + name);
+    Hdf5Handle memory_space(H5Screate_simple(rank, block, nullptr), H5Sclose, "create block dataspace for " + name);
+    check_status(H5Dwrite(set.id(), type, memory_space.id(), file_space.id(), H5P_DEFAULT, buffer.data()), "write dataset " + name);
+  }
   if (!unit.empty()) write_attribute(set.id(), "unit", unit);
 }
 
@@ -96,6 +124,17 @@ void write_dataset(hid_t parent, const std::string& name, const std::vector<std:
 void write_dataset(hid_t parent, const std::string& name, const std::vector<std::int64_t>& data, std::size_t columns, const std::string& unit)
 {
   write_typed(parent, name, data, columns, unit, H5T_NATIVE_INT64);
+}
+
+void write_dataset_in_blocks(hid_t parent, const std::string& name, std::size_t rows, std::size_t columns, const std::string& unit,
+                             std::size_t block_rows, const RowProducer<double>& produce)
+{
+  write_typed_in_blocks(parent, name, rows, columns, unit, block_rows, produce, H5T_NATIVE_DOUBLE);
+}
+void write_dataset_in_blocks(hid_t parent, const std::string& name, std::size_t rows, std::size_t columns, const std::string& unit,
+                             std::size_t block_rows, const RowProducer<std::int32_t>& produce)
+{
+  write_typed_in_blocks(parent, name, rows, columns, unit, block_rows, produce, H5T_NATIVE_INT32);
 }
 
 void write_attribute(hid_t object, const std::string& name, double value) { write_scalar_attribute(object, name, value, H5T_NATIVE_DOUBLE); }

@@ -5,6 +5,7 @@
 #include <hdf5.h>
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,16 @@ Hdf5Handle create_group(hid_t parent, const std::string& name);
 void write_dataset(hid_t parent, const std::string& name, const std::vector<double>& data, std::size_t columns, const std::string& unit);
 void write_dataset(hid_t parent, const std::string& name, const std::vector<std::int32_t>& data, std::size_t columns, const std::string& unit);
 void write_dataset(hid_t parent, const std::string& name, const std::vector<std::int64_t>& data, std::size_t columns, const std::string& unit);
+
+// The same dataset of rows × columns written block_rows rows at a time, in
+// order: produce(first, count, buffer) puts count × columns values (rows
+// first .. first + count − 1) into buffer, whose storage is reused.
+template <class T>
+using RowProducer = std::function<void(std::size_t first, std::size_t count, std::vector<T>& buffer)>;
+void write_dataset_in_blocks(hid_t parent, const std::string& name, std::size_t rows, std::size_t columns, const std::string& unit,
+                             std::size_t block_rows, const RowProducer<double>& produce);
+void write_dataset_in_blocks(hid_t parent, const std::string& name, std::size_t rows, std::size_t columns, const std::string& unit,
+                             std::size_t block_rows, const RowProducer<std::int32_t>& produce);
 
 void write_attribute(hid_t object, const std::string& name, double value);
 void write_attribute(hid_t object, const std::string& name, std::int64_t value);

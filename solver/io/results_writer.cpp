@@ -34,26 +34,46 @@ std::string data_item(const std::string& file, const std::string& path, std::siz
   return x.str();
 }
 
-// Writes each field into `group` (a deferred field is filled just for its own
-// write and released after it) and returns their XDMF <Attribute> elements.
+// A deferred field a block of rows at a time; `values` names the Field
+// member its rows go into (Field::values or Field::integers).
+template <class T>
+void write_deferred(hid_t group, const Field& field, std::vector<T> Field::*values)
+{
+  Field block;
+  block.components = field.components;
+  write_dataset_in_blocks(group, field.name, field.rows, static_cast<std::size_t>(field.components), field.unit, frame_block_rows,
+                          RowProducer<T>([&](std::size_t first, std::size_t count, std::vector<T>& out) {
+                            (block.*values).swap(out);  // the producer fills the writer's buffer
+                            field.fill_rows(first, count, block);
+                            (block.*values).swap(out);
+                          }));
+}
+
+// One field as a dataset of `group`.
+void write_field(hid_t group, const Field& field)
+{
+  const auto columns = static_cast<std::size_t>(field.components);
+  if (field.is_deferred() && field.is_integer())
+    write_deferred(group, field, &Field::integers);
+  else if (field.is_deferred())
+    write_deferred(group, field, &Field::values);
+  else if (field.is_integer())
+    write_dataset(group, field.name, field.integers, columns, field.unit);
+  else
+    write_dataset(group, field.name, field.values, columns, field.unit);
+}
+
+// Writes each field into `group` and returns their XDMF <Attribute> elements.
 std::string write_fields(hid_t group, const std::vector<Field>& fields, const std::string& file, const std::string& path,
                          const char* center)
 {
   std::string text;
   for (const auto& field : fields) {
-    Field filled;
-    if (field.fill) {
-      filled.components = field.components;
-      field.fill(filled);
-    }
-    const Field& f = field.fill ? filled : field;
-    if (f.is_integer())
-      write_dataset(group, field.name, f.integers, static_cast<std::size_t>(f.components), field.unit);
-    else
-      write_dataset(group, field.name, f.values, static_cast<std::size_t>(f.components), field.unit);
-    text += "        <Attribute Name=\"" + field.name + "\" AttributeType=\"" + (f.components == 3 ? "Vector" : "Scalar") +
+    write_field(group, field);
+    text += "        <Attribute Name=\"" + field.name + "\" AttributeType=\"" + (field.components == 3 ? "Vector" : "Scalar") +
             "\" Center=\"" + center + "\">\n          " +
-            data_item(file, path + "/" + field.name, f.entity_count(), f.components, f.is_integer()) + "\n        </Attribute>\n";
+            data_item(file, path + "/" + field.name, field.entity_count(), field.components, field.is_integer()) +
+            "\n        </Attribute>\n";
   }
   return text;
 }
@@ -77,7 +97,14 @@ void ResultsWriter::write(const ResultsFrame& frame)
     write_attribute(h5.id(), "step", static_cast<std::int64_t>(frame.step));
     for (const auto& points : frame.point_sets) {
       Hdf5Handle group = create_group(h5.id(), points.name);
-      write_dataset(group.id(), "position", points.positions, 3, "m");
+      if (points.deferred_positions.is_deferred()) {
+        Field position = points.deferred_positions;
+        position.name = "position";
+        position.unit = "m";
+        write_field(group.id(), position);
+      } else {
+        write_dataset(group.id(), "position", points.positions, 3, "m");
+      }
       const std::string g = "/" + points.name;
       std::string topology;
       if (!points.tetrahedra.empty()) {
@@ -86,11 +113,12 @@ void ResultsWriter::write(const ResultsFrame& frame)
         topology = "<Topology TopologyType=\"Tetrahedron\" NumberOfElements=\"" + std::to_string(cells) + "\">\n          " +
                    data_item(file, g + "/tetrahedra", cells, 4, true);
       } else {
-        // Polyvertex topology with explicit connectivity, which every XDMF
-        // reader accepts.
-        std::vector<std::int32_t> connectivity(points.size());
-        for (std::size_t i = 0; i < connectivity.size(); ++i) connectivity[i] = static_cast<std::int32_t>(i);
-        write_dataset(group.id(), "connectivity", connectivity, 1, "");
+        // Polyvertex topology with explicit connectivity (point i is vertex
+        // i), which every XDMF reader accepts.
+        write_dataset_in_blocks(group.id(), "connectivity", points.size(), 1, "", frame_block_rows,
+                                RowProducer<std::int32_t>([](std::size_t first, std::size_t count, std::vector<std::int32_t>& out) {
+                                  for (std::size_t i = first; i < first + count; ++i) out.push_back(static_cast<std::int32_t>(i));
+                                }));
         topology = "<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" + std::to_string(points.size()) +
                    "\" NodesPerElement=\"1\">\n          " + data_item(file, g + "/connectivity", points.size(), 1, true);
       }

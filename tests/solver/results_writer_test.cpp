@@ -33,7 +33,8 @@ ResultsFrame test_frame(int index)
   // Velocity is deferred (filled only while written), as the particle fields
   // of a run are.
   Field velocity{"velocity", "m/s", 3, {}, {}, {}};
-  velocity.fill = [n](Field& out) { out.values.assign(3 * static_cast<std::size_t>(n), 0.25); };
+  velocity.rows = static_cast<std::size_t>(n);
+  velocity.fill_rows = [](std::size_t, std::size_t count, Field& out) { out.values.assign(3 * count, 0.25); };
   points.point_fields.push_back(velocity);
   points.point_fields.push_back({"id", "-", 1, {}, std::vector<std::int32_t>(n, 7), {}});
   frame.point_sets.push_back(points);
@@ -111,6 +112,57 @@ TEST_F(ResultsWriterTest, ResultsFileHasOneGroupPerOutputTime)
     EXPECT_EQ(read_string_attribute(position.id(), "unit"), "m");
   }
   fs::current_path(previous);
+}
+
+// A point set larger than a block, every field deferred (as a run's
+// particles are): each row is written once, in its place, from blocks of at
+// most frame_block_rows rows produced in order, so a frame holds one block.
+TEST(ResultsWriterBlocks, DeferredFieldsAreWrittenBlockByBlockInTheirRows)
+{
+  const std::size_t n = 2 * frame_block_rows + 123;  // two full blocks and a part
+  std::size_t next = 0, largest = 0;  // the position field's blocks
+  PointSet points;
+  points.name = "particles";
+  points.deferred_positions.components = 3;
+  points.deferred_positions.rows = n;
+  points.deferred_positions.fill_rows = [&](std::size_t first, std::size_t count, Field& out) {
+    EXPECT_EQ(first, next);  // in order, none twice, none left out
+    next = first + count;
+    largest = std::max(largest, count);
+    for (std::size_t i = first; i < first + count; ++i) out.values.insert(out.values.end(), {1.0 * i, -2.0 * i, 0.5});
+  };
+  Field id{"id", "-", 1, {}, {}, {}};
+  id.rows = n;
+  id.integer = true;
+  id.fill_rows = [](std::size_t first, std::size_t count, Field& out) {
+    for (std::size_t i = first; i < first + count; ++i) out.integers.push_back(static_cast<std::int32_t>(n - 1 - i));
+  };
+  points.point_fields.push_back(id);
+  ResultsFrame frame;
+  frame.point_sets.push_back(points);
+  const fs::path dir = fs::temp_directory_path() / ("millsim_blocks_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  ResultsWriter(dir, "test-version").write(frame);
+  EXPECT_EQ(next, n);
+  EXPECT_EQ(largest, frame_block_rows);
+
+  Hdf5Handle file = open_hdf5_file((dir / "frames/frame_000000.h5").string());
+  EXPECT_EQ(dataset_shape(file.id(), "particles/position"), (std::vector<hsize_t>{n, 3}));
+  const auto x = read_real_dataset(file.id(), "particles/position");
+  const auto ids = read_real_dataset(file.id(), "particles/id");
+  const auto vertex = read_real_dataset(file.id(), "particles/connectivity");
+  ASSERT_EQ(x.size(), 3 * n);
+  ASSERT_EQ(ids.size(), n);
+  ASSERT_EQ(vertex.size(), n);
+  std::size_t wrong = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    wrong += x[3 * i] != 1.0 * i || x[3 * i + 1] != -2.0 * i || x[3 * i + 2] != 0.5 || ids[i] != static_cast<double>(n - 1 - i) ||
+             vertex[i] != static_cast<double>(i);
+  EXPECT_EQ(wrong, 0u);
+  Hdf5Handle position(H5Dopen2(file.id(), "particles/position", H5P_DEFAULT), H5Dclose, "open position");
+  EXPECT_EQ(read_string_attribute(position.id(), "unit"), "m");
+  EXPECT_NE(read_file(dir / "results.xdmf").find("Dimensions=\"" + std::to_string(n) + " 3\""), std::string::npos);
+  fs::remove_all(dir);
 }
 
 TEST_F(ResultsWriterTest, XdmfReferencesExistingDatasetsOfTheStatedShape)
