@@ -51,12 +51,15 @@ ParticleState upload_particles(const InitialParticles& initial)
 namespace {
 
 // What the deferred fields of one snapshot share: the row of each id, and
-// one block of gathered rows on the device per width.
+// one block of gathered rows per width on the device and its host mirror
+// (the same view on a host backend), allocated once per frame.
 struct FrameRows {
-  View<int*> row;      // row(id): where the state holds that id
+  View<int*> row;        // row(id): where the state holds that id
   View<Real**> vectors;  // frame_block_rows × 3
   View<Real**> scalars;  // frame_block_rows × 1
   View<int*> integers;   // frame_block_rows
+  View<Real**>::HostMirror vectors_host, scalars_host;
+  View<int*>::HostMirror integers_host;
 };
 using SharedRows = std::shared_ptr<const FrameRows>;
 
@@ -64,7 +67,10 @@ SharedRows frame_rows(const ParticleState& state)
 {
   const std::size_t block = std::min(io::frame_block_rows, state.size());
   FrameRows rows{View<int*>("millsim::frame_row_of_id", state.size()), View<Real**>("millsim::frame_vectors", block, 3),
-                 View<Real**>("millsim::frame_scalars", block, 1), View<int*>("millsim::frame_integers", block)};
+                 View<Real**>("millsim::frame_scalars", block, 1), View<int*>("millsim::frame_integers", block), {}, {}, {}};
+  rows.vectors_host = Kokkos::create_mirror_view(rows.vectors);
+  rows.scalars_host = Kokkos::create_mirror_view(rows.scalars);
+  rows.integers_host = Kokkos::create_mirror_view(rows.integers);
   rows_by_id(state.id, rows.row);
   return std::make_shared<const FrameRows>(rows);
 }
@@ -82,16 +88,19 @@ io::Field deferred_field(const char* name, const char* unit, const ViewType& dev
   field.fill_rows = [device, rows, first, components](std::size_t first_id, std::size_t count, io::Field& out) {
     if constexpr (std::is_integral_v<typename ViewType::value_type>) {
       gather_rows(device, rows->row, first_id, count, rows->integers);
-      const auto host = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), rows->integers);
+      const auto& host = rows->integers_host;
+      Kokkos::deep_copy(host, rows->integers);
       out.integers.resize(count);
       for (std::size_t k = 0; k < count; ++k) out.integers[k] = host(k);
     } else {
-      const View<Real**>& block = components == 1 ? rows->scalars : rows->vectors;
+      const bool scalar = components == 1;
+      const View<Real**>& block = scalar ? rows->scalars : rows->vectors;
       if constexpr (ViewType::rank == 1)
         gather_rows(device, rows->row, first_id, count, block);
       else
         gather_rows(device, first, rows->row, first_id, count, block);
-      const auto host = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), block);
+      const auto& host = scalar ? rows->scalars_host : rows->vectors_host;
+      Kokkos::deep_copy(host, block);
       const auto width = static_cast<std::size_t>(components);
       out.values.resize(count * width);
       for (std::size_t k = 0; k < count; ++k)
