@@ -1,5 +1,7 @@
 #include "algebraic_multigrid.hpp"
 #include "thread_blocks.hpp"
+#include "conjugate_gradients.hpp"
+#include "vector_kernels.hpp"
 
 #include <Eigen/Eigenvalues>
 
@@ -21,15 +23,6 @@ using Matrix = AlgebraicMultigrid::Matrix;
 // one θ for all the second level of the 7-point Laplacian barely coarsened
 // (3651 to 3479 unknowns).
 constexpr double strength_threshold = 0.08;
-
-// Σ a_i·w_i·b_i (w empty: 1) as a plain loop: GCC 12 warns of an
-// uninitialised register in Eigen's AVX-512 reductions.
-double inner(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const Eigen::VectorXd* w = nullptr)
-{
-  double sum = 0;
-  for (Eigen::Index i = 0; i < a.size(); ++i) sum += a[i] * b[i] * (w ? (*w)[i] : 1.0);
-  return sum;
-}
 
 // ρ(D⁻¹A), A symmetric positive definite: the largest eigenvalue of the
 // similar D^-½·A·D^-½, estimated by 20 Lanczos steps (the largest Ritz value
@@ -230,6 +223,7 @@ void AlgebraicMultigrid::build_levels(const Matrix& a)
   levels_.clear();
   levels_.emplace_back();
   levels_.back().a = a;
+  levels_.back().a.makeCompressed();
   while (true) {
     Level& fine = levels_.back();
     const Eigen::VectorXd diagonal = fine.a.diagonal();
@@ -245,6 +239,7 @@ void AlgebraicMultigrid::build_levels(const Matrix& a)
     if (5 * count > 4 * fine.a.rows()) break;  // it hardly coarsens (few strong couplings): solve this level directly
     fine.prolongation = smoothed_prolongation(fine.a, diagonal, of, count, omega);
     fine.restriction = fine.prolongation.transpose();
+    fine.restriction.makeCompressed();  // the row products read the compressed arrays
     Matrix coarse = multiply(fine.restriction, multiply(fine.a, fine.prolongation));
     levels_.emplace_back();
     levels_.back().a = std::move(coarse);
@@ -260,6 +255,7 @@ void AlgebraicMultigrid::build_levels(const Matrix& a)
     level.x.resize(n);
     level.r.resize(n);
     level.d.resize(n);
+    level.next.resize(n);
   }
 }
 
@@ -270,84 +266,83 @@ double AlgebraicMultigrid::operator_complexity() const
   return levels_.empty() ? 0 : nonzeros / static_cast<double>(levels_.front().a.nonZeros());
 }
 
-void AlgebraicMultigrid::cycle(std::size_t level) const
+void AlgebraicMultigrid::cycle(std::size_t level, const Eigen::VectorXd& b, Eigen::VectorXd& x) const
 {
   const Level& l = levels_[level];
   if (level + 1 == levels_.size()) {
-    l.x = coarsest_.solve(l.b);
+    x = coarsest_.solve(b);
     return;
   }
-  smooth(l, true);
+  smooth(l, b, x, true);
   const Level& coarse = levels_[level + 1];
-  coarse.b = l.restriction * l.r;
-  cycle(level + 1);
-  l.x += l.prolongation * coarse.x;
-  smooth(l, false);
+  for_each_row_product(l.restriction, l.r, [&](Eigen::Index i, double restricted) { coarse.b[i] = restricted; });
+  cycle(level + 1, coarse.b, coarse.x);
+  for_each_row_product(l.prolongation, coarse.x, [&](Eigen::Index i, double correction) { x[i] += correction; });
+  smooth(l, b, x, false);
 }
 
-void AlgebraicMultigrid::smooth(const Level& l, bool pre) const
+void AlgebraicMultigrid::smooth(const Level& l, const Eigen::VectorXd& b, Eigen::VectorXd& x, bool pre) const
 {
   // The Chebyshev iteration for A·x = b preconditioned by D⁻¹ on the
   // interval [upper/30, upper] (Saad, Iterative Methods, Alg. 12.1): 1.1·ρ
   // above the power iteration's estimate, which is from below, and a lower
-  // end that leaves the smooth modes to the coarse levels.
+  // end that leaves the smooth modes to the coarse levels. Each pass over
+  // the rows takes one product with A and the updates that follow it in
+  // the same row (vector_kernels.hpp): the product reads d (or x) of the
+  // other rows, so the new step goes to `next` and x takes a row's steps
+  // only in that row.
   const double upper = 1.1 * l.largest, lower = upper / 30;
   const double centre = (upper + lower) / 2, half_width = (upper - lower) / 2, sigma = centre / half_width;
+  const Eigen::VectorXd& inverse_diagonal = l.inverse_diagonal;
+  Eigen::VectorXd &r = l.r, &d = l.d, &next = l.next;
+  if (pre) {  // from x = 0: r = b, x = d
+    for_each_chunk(b.size(), [&](Eigen::Index first, Eigen::Index last) {
+      for (Eigen::Index i = first; i < last; ++i) x[i] = d[i] = inverse_diagonal[i] * b[i] / centre;
+    });
+  } else {  // x not yet advanced by d: the first update below adds both (x + d) + next
+    for_each_row_product(l.a, x, [&](Eigen::Index i, double ax) {
+      r[i] = b[i] - ax;
+      d[i] = inverse_diagonal[i] * r[i] / centre;
+    });
+  }
   double rho = 1 / sigma;
-  if (pre)
-    l.r = l.b;
-  else
-    l.r = l.b - l.a * l.x;
-  l.d = l.inverse_diagonal.cwiseProduct(l.r) / centre;
-  if (pre)
-    l.x = l.d;
-  else
-    l.x += l.d;
   for (int k = 1; k < degree_; ++k) {
-    l.r.noalias() -= l.a * l.d;
     const double rho_next = 1 / (2 * sigma - rho);
-    l.d = (rho_next * rho) * l.d + (2 * rho_next / half_width) * l.inverse_diagonal.cwiseProduct(l.r);
-    l.x += l.d;
+    const double keep = rho_next * rho, gain = 2 * rho_next / half_width;
+    const Eigen::VectorXd& residual_before = pre && k == 1 ? b : r;  // from x = 0 the residual is b
+    const bool add_first_step = !pre && k == 1;
+    for_each_row_product(l.a, d, [&](Eigen::Index i, double ad) {
+      r[i] = residual_before[i] - ad;
+      next[i] = keep * d[i] + gain * (inverse_diagonal[i] * r[i]);
+      x[i] = (add_first_step ? x[i] + d[i] : x[i]) + next[i];
+    });
+    d.swap(next);
     rho = rho_next;
   }
-  if (pre) l.r.noalias() -= l.a * l.d;  // the last residual only feeds the restriction
+  if (degree_ == 1 && !pre) {
+    for_each_chunk(x.size(), [&](Eigen::Index first, Eigen::Index last) {
+      for (Eigen::Index i = first; i < last; ++i) x[i] += d[i];
+    });
+  }
+  if (pre) {  // the last residual only feeds the restriction
+    const Eigen::VectorXd& residual_before = degree_ == 1 ? b : r;
+    for_each_row_product(l.a, d, [&](Eigen::Index i, double ad) { r[i] = residual_before[i] - ad; });
+  }
 }
 
 void AlgebraicMultigrid::apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) const
 {
-  levels_.front().b = r;
-  cycle(0);
-  z = levels_.front().x;
+  z.resize(r.size());
+  cycle(0, r, z);
 }
 
 int AlgebraicMultigrid::solve(const Matrix& a, const Eigen::VectorXd& b, Eigen::VectorXd& x, double tolerance, int max_iterations,
                               bool& converged) const
 {
-  converged = true;
-  const double threshold = tolerance * std::sqrt(inner(b, b));
-  if (threshold == 0) {
-    x.setZero();
-    return 0;
-  }
-  Eigen::VectorXd r = b - a * x;
-  if (std::sqrt(inner(r, r)) <= threshold) return 0;
-  Eigen::VectorXd z(b.size()), q(b.size());
-  apply(r, z);
-  Eigen::VectorXd p = z;
-  double rz = inner(r, z);
-  for (int iteration = 1; iteration <= max_iterations; ++iteration) {
-    q.noalias() = a * p;
-    const double alpha = rz / inner(p, q);
-    x += alpha * p;
-    r -= alpha * q;
-    if (std::sqrt(inner(r, r)) <= threshold) return iteration;
-    apply(r, z);
-    const double rz_next = inner(r, z);
-    p = z + (rz_next / rz) * p;
-    rz = rz_next;
-  }
-  converged = false;
-  return max_iterations;
+  Matrix compressed;
+  if (!a.isCompressed()) (compressed = a).makeCompressed();
+  return preconditioned_conjugate_gradients(a.isCompressed() ? a : compressed, b, x, tolerance, max_iterations, converged,
+                                            [this](const Eigen::VectorXd& r, Eigen::VectorXd& z) { apply(r, z); });
 }
 
 }  // namespace millsim::pfem

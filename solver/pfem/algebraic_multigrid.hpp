@@ -65,14 +65,15 @@ private:
     Eigen::VectorXd inverse_diagonal;
     double largest = 0;                  // ρ(D⁻¹A), estimated
     Matrix prolongation, restriction;    // to this level from the next coarser one, and back (Pᵀ)
-    mutable Eigen::VectorXd b, x, r, d;  // the cycle's right-hand side, iterate, residual and step
+    mutable Eigen::VectorXd b, x;        // the cycle's right-hand side and iterate (coarse levels; the finest uses the caller's)
+    mutable Eigen::VectorXd r, d, next;  // its residual, step and the step after
   };
   void build_levels(const Matrix& a);
-  void cycle(std::size_t level) const;  // x ≈ A⁻¹·b on that level, from its b
+  void cycle(std::size_t level, const Eigen::VectorXd& b, Eigen::VectorXd& x) const;  // x ≈ A⁻¹·b on that level
   // Chebyshev smoothing of x on that level. Before the coarse correction
   // (pre): from x = 0, leaving r = b − A·x for the restriction; after it:
   // from its x, r left stale (nothing reads it, so its product is saved).
-  void smooth(const Level& level, bool pre) const;
+  void smooth(const Level& level, const Eigen::VectorXd& b, Eigen::VectorXd& x, bool pre) const;
 
   std::vector<Level> levels_;
   Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> coarsest_;

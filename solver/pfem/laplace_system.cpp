@@ -2,10 +2,10 @@
 
 #include "algebraic_multigrid.hpp"
 #include "blas_threads.hpp"
+#include "conjugate_gradients.hpp"
 #include "p1_tetrahedron.hpp"
 #include "thread_blocks.hpp"
 
-#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/Sparse>
 #include <cholmod.h>
 
@@ -34,9 +34,9 @@ struct LaplaceSystem::Sparse {
   // with a vector on every OpenMP thread (a one-triangle product on one).
   Eigen::SparseMatrix<double, Eigen::RowMajor, int> symmetric;
   std::vector<int> mirror;  // per entry of `symmetric`, where it sits in `matrix`
-  Eigen::ConjugateGradient<Eigen::SparseMatrix<double, Eigen::RowMajor, int>, Eigen::Lower | Eigen::Upper> cg;
+  Eigen::VectorXd inverse_diagonal;  // the Jacobi preconditioner
   AlgebraicMultigrid multigrid;
-  int iteration_limit = 0;  // 0: twice the unknowns (Eigen's default)
+  int iteration_limit = 0;  // 0: twice the unknowns
 };
 
 std::vector<int> pieces_without_held_node(std::size_t node_count, const std::vector<std::array<int, 4>>& tetrahedra, const std::vector<char>& held)
@@ -90,13 +90,11 @@ double seconds_since(std::chrono::steady_clock::time_point start)
 LaplaceSystem::LaplaceSystem(LinearSolver solver)
   : solver_(solver), cholmod_(std::make_unique<Cholmod>()), sparse_(std::make_unique<Sparse>())
 {
-  sparse_->cg.setTolerance(relative_tolerance);
 }
 LaplaceSystem::~LaplaceSystem() = default;
 
 void LaplaceSystem::set_iteration_limit(int iterations)
 {
-  sparse_->cg.setMaxIterations(iterations);
   sparse_->iteration_limit = iterations;
 }
 
@@ -301,7 +299,7 @@ void LaplaceSystem::assemble(const std::vector<Eigen::Vector3d>& nodes, const st
     }
     bool preconditioned = true;
     if (solver_ == LinearSolver::conjugate_gradients) {
-      sparse_->cg.compute(sparse_->symmetric);  // the Jacobi preconditioner
+      sparse_->inverse_diagonal = sparse_->symmetric.diagonal().cwiseInverse();  // the Jacobi preconditioner
     } else if (!same_structure || !sparse_->multigrid.built() || multigrid_stale_) {
       // The hierarchy of the last build serves while the structure stands
       // (the nodes have only moved) and the iterations have not grown by
@@ -420,9 +418,16 @@ std::vector<double> LaplaceSystem::solve(const std::vector<double>& rhs, const s
       else if (2 * iterations > 3 * multigrid_baseline_ + 4)  // grown by half (and by more than 2): rebuild at the next assembly
         multigrid_stale_ = true;
     } else {
-      solution = sparse_->cg.solveWithGuess(right, start_at);
-      timings_.iterations += sparse_->cg.iterations();
-      converged = sparse_->cg.info() == Eigen::Success;
+      const int limit = sparse_->iteration_limit > 0 ? sparse_->iteration_limit : 2 * static_cast<int>(b.size());
+      const Eigen::VectorXd& inverse_diagonal = sparse_->inverse_diagonal;
+      solution = std::move(start_at);
+      timings_.iterations += preconditioned_conjugate_gradients(
+          sparse_->symmetric, right, solution, relative_tolerance, limit, converged,
+          [&](const Eigen::VectorXd& r, Eigen::VectorXd& z) {
+            for_each_chunk(r.size(), [&](Eigen::Index first, Eigen::Index last) {
+              for (Eigen::Index i = first; i < last; ++i) z[i] = inverse_diagonal[i] * r[i];
+            });
+          });
     }
     if (converged) {
       for (std::size_t u = 0; u < b.size(); ++u) x[static_cast<std::size_t>(unknown_node_[u])] = solution[static_cast<Eigen::Index>(u)];

@@ -38,8 +38,8 @@ namespace millsim::pfem {
 std::vector<int> pieces_without_held_node(std::size_t node_count, const std::vector<std::array<int, 4>>& tetrahedra, const std::vector<char>& held);
 
 // How the system is solved: a sparse Cholesky factorisation (CHOLMOD), or
-// conjugate gradients to a relative residual of 1e-10 with a diagonal
-// (Jacobi) preconditioner (Eigen), which is far faster where the system is
+// conjugate gradients (conjugate_gradients.hpp) to a relative residual of
+// 1e-10 with a diagonal (Jacobi) preconditioner, which is far faster where the system is
 // dominated by its diagonal, as the viscous predictor's ρ·M_L/Δt is, or with
 // one V-cycle of algebraic multigrid (algebraic_multigrid.hpp), whose
 // iterations barely grow with N, for the pressure Poisson equation. Both
@@ -72,7 +72,7 @@ public:
   // held_values at the held nodes (per node; empty: 0), 0 at mesh-free ones.
   // guess: per node, where conjugate gradients start (empty: 0; the
   // Cholesky solve ignores it). Conjugate gradients that do not converge
-  // within Eigen's limit (twice the unknowns; the multigrid's: 200 up to 1e5
+  // within twice the unknowns' iterations (the multigrid's: 200 up to 1e5
   // unknowns) fall back to CHOLMOD for this matrix (counted in
   // last_timings().fallbacks); a multigrid that stalls with a hierarchy
   // built for this matrix leaves the next 50 assemblies to CHOLMOD too.

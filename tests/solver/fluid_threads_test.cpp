@@ -9,6 +9,7 @@
 #include "solver/pfem/fractional_step.hpp"
 #include "solver/pfem/laplace_system.hpp"
 #include "solver/pfem/thread_blocks.hpp"
+#include "solver/pfem/vector_kernels.hpp"
 #include "tests/verification/fluid_lattice.hpp"
 
 #include <gtest/gtest.h>
@@ -87,6 +88,59 @@ TEST(FluidThreads, ThreeStepsOnOneThreadAndOnTwoAgreeToTheBit)
   // Guards against agreeing on a fluid where nothing happens.
   EXPECT_GT(moved, one.size() / 4);
   EXPECT_GT(pressed, one.size() / 2);
+}
+
+// The iterative solvers' passes (vector_kernels.hpp): a sum is the one its
+// definition gives (each chunk of rows summed in order, then the chunks in
+// order), at one thread and at three; a row product is Eigen's product to
+// the bit (both sum a row in the order stored). 10 007 rows: ten chunks and
+// a part, so the threads split them.
+TEST(FluidThreads, ChunkedSumsAndRowProductsDoNotDependOnTheThreadCount)
+{
+  const Eigen::Index n = 10007;
+  std::mt19937_64 random(3);
+  std::uniform_real_distribution<double> value(-1, 1);
+  Eigen::VectorXd v(n);
+  for (Eigen::Index i = 0; i < n; ++i) v[i] = value(random);
+  std::vector<Eigen::Triplet<double>> entries;
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (int k = 0; k < 12; ++k)
+      entries.emplace_back(static_cast<int>(i), static_cast<int>((i + 37 * k * k + 1) % n), value(random));
+  Eigen::SparseMatrix<double, Eigen::RowMajor, int> a(n, n);
+  a.setFromTriplets(entries.begin(), entries.end());
+  a.makeCompressed();
+
+  double defined = 0;  // the definition, on one thread
+  for (Eigen::Index first = 0; first < n; first += vector_chunk_rows) {
+    double chunk = 0;
+    for (Eigen::Index i = first; i < std::min(n, first + vector_chunk_rows); ++i) chunk += v[i] * v[i];
+    defined += chunk;
+  }
+  const Eigen::VectorXd eigen = a * v;
+  auto square_sum = [&] {
+    return sum_over_chunks(n, [&](Eigen::Index first, Eigen::Index last) {
+      double sum = 0;
+      for (Eigen::Index i = first; i < last; ++i) sum += v[i] * v[i];
+      return sum;
+    });
+  };
+  std::vector<double> fused;  // Σ v_i·(A·v)_i at each thread count
+  for (const int threads : {1, 3}) {
+#ifdef _OPENMP
+    const int before = omp_get_max_threads();
+    omp_set_num_threads(threads);
+#endif
+    EXPECT_EQ(square_sum(), defined) << threads << " threads";
+    Eigen::VectorXd product(n);
+    for_each_row_product(a, v, [&](Eigen::Index i, double av) { product[i] = av; });
+    EXPECT_EQ(product, eigen) << threads << " threads";
+    fused.push_back(sum_of_row_products(a, v, [&](Eigen::Index i, double av) { return v[i] * av; }));
+#ifdef _OPENMP
+    omp_set_num_threads(before);
+#endif
+  }
+  EXPECT_EQ(fused[0], fused[1]);
+  EXPECT_NEAR(fused[0], v.dot(eigen), 1e-12 * n);  // the same sum in another order: round-off only
 }
 
 // The host loops take the kernels' thread count: one in the Serial build,
