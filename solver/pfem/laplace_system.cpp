@@ -249,10 +249,12 @@ void LaplaceSystem::assemble(const std::vector<Eigen::Vector3d>& nodes, const st
       }
       if (column >= row) slots_[16 * index + static_cast<std::size_t>(4 * a + b)] = upper_index(row, column);
     });
+    diagonal_slot_.resize(static_cast<std::size_t>(n));  // every unknown has its diagonal: it is in a tetrahedron
+    for (int row = 0; row < n; ++row) diagonal_slot_[static_cast<std::size_t>(row)] = upper_index(row, row);
   }
   for (std::size_t a = 0; a < diagonal.size(); ++a) {
     const int row = unknown_of_node_[a];
-    if (row >= 0 && diagonal[a] != 0) k.coeffRef(row, row) += diagonal[a];  // on the pattern: every unknown has its diagonal
+    if (row >= 0 && diagonal[a] != 0) k.valuePtr()[diagonal_slot_[static_cast<std::size_t>(row)]] += diagonal[a];
   }
   timings_.assemble_s = seconds_since(start);
   auto remember = [&] {

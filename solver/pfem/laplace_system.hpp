@@ -114,6 +114,7 @@ private:
   // Per tetrahedron, 16: where its (a, b) entry sits in the matrix (−1: none;
   // −2 − q: the held coupling q).
   std::vector<int> slots_;
+  std::vector<int> diagonal_slot_;  // per unknown: where its diagonal entry sits in the matrix
   std::vector<int> pattern_outer_, pattern_inner_;  // of the factorised matrix
   // What the current factor was computed from.
   std::vector<Eigen::Vector3d> factorised_nodes_;
