@@ -251,8 +251,10 @@ void AlgebraicMultigrid::build_levels(const Matrix& a)
                              " unknowns) is not positive definite");
   for (Level& level : levels_) {
     const Eigen::Index n = level.a.rows();
-    level.b.resize(n);
-    level.x.resize(n);
+    if (&level != &levels_.front()) {  // the finest level cycles on the caller's vectors
+      level.b.resize(n);
+      level.x.resize(n);
+    }
     level.r.resize(n);
     level.d.resize(n);
     level.next.resize(n);
@@ -285,7 +287,7 @@ void AlgebraicMultigrid::smooth(const Level& l, const Eigen::VectorXd& b, Eigen:
 {
   // The Chebyshev iteration for A·x = b preconditioned by D⁻¹ on the
   // interval [upper/30, upper] (Saad, Iterative Methods, Alg. 12.1): 1.1·ρ
-  // above the power iteration's estimate, which is from below, and a lower
+  // above the Lanczos estimate, which is from below, and a lower
   // end that leaves the smooth modes to the coarse levels. Each pass over
   // the rows takes one product with A and the updates that follow it in
   // the same row (vector_kernels.hpp): the product reads d (or x) of the

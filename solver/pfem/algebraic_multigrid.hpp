@@ -10,7 +10,7 @@
 //                     to the aggregate they couple to most strongly;
 //   prolongator       P = (I − ω·D⁻¹A)·P₀, P₀ the aggregates' indicator (the
 //                     constant, the Laplacian's near null space),
-//                     ω = 4/(3·ρ(D⁻¹A)), ρ by power iteration;
+//                     ω = 4/(3·ρ(D⁻¹A)), ρ by 20 Lanczos steps;
 //   coarse operator   A_c = Pᵀ·A·P (Galerkin).
 // One V-cycle is the preconditioner: a Chebyshev polynomial smoother in
 // D⁻¹A (Adams, Brezina, Hu & Tuminaro, J. Comput. Phys. 188:593, 2003: it
@@ -29,8 +29,8 @@ namespace millsim::pfem {
 
 class AlgebraicMultigrid {
 public:
-  // Both halves of a symmetric matrix, row by row (Eigen runs row-major
-  // products on every OpenMP thread).
+  // Both halves of a symmetric matrix, row by row (each row's product is
+  // one thread's: vector_kernels.hpp).
   using Matrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
 
   // The hierarchy of a (symmetric positive definite). Throws

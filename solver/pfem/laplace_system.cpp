@@ -30,8 +30,8 @@ struct LaplaceSystem::Cholmod {
 
 struct LaplaceSystem::Sparse {
   Eigen::SparseMatrix<double, Eigen::ColMajor, int> matrix;  // upper triangle
-  // Both halves, row by row: Eigen runs the product of a row-major matrix
-  // with a vector on every OpenMP thread (a one-triangle product on one).
+  // Both halves, row by row, for the conjugate gradients: a row's product
+  // is one thread's (vector_kernels.hpp), where one triangle's would scatter.
   Eigen::SparseMatrix<double, Eigen::RowMajor, int> symmetric;
   std::vector<int> mirror;  // per entry of `symmetric`, where it sits in `matrix`
   Eigen::VectorXd inverse_diagonal;  // the Jacobi preconditioner
