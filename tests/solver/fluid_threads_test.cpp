@@ -140,7 +140,10 @@ TEST(FluidThreads, ChunkedSumsAndRowProductsDoNotDependOnTheThreadCount)
 #endif
   }
   EXPECT_EQ(fused[0], fused[1]);
-  EXPECT_NEAR(fused[0], v.dot(eigen), 1e-12 * n);  // the same sum in another order: round-off only
+  // The same sum in Eigen's order: they differ by round-off only, about
+  // √n·ε·Σ|v_i·(A·v)_i| ≈ 100 · 1.1e-16 · 3e4 ≈ 3e-10 (|v_i| ≤ 1, 12 terms a
+  // row); the bound 1e-12·n = 1e-8 leaves thirty times that.
+  EXPECT_NEAR(fused[0], v.dot(eigen), 1e-12 * n);
 }
 
 // The host loops take the kernels' thread count: one in the Serial build,
