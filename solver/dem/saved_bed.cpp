@@ -87,9 +87,12 @@ Insertion load_saved_bed(const scene::Scene& s)
     if (m < 0) throw restart_error(s, "expected this scene to define material '" + saved_materials[saved] + "' of the saved particles");
     const double r = radius[k];
     if (!(2 * r >= d_min && 2 * r <= d_max))
-      throw InputError(InputIssue{s.resolved.file, 0, "particles.sizes", "",
-                                  "expected the size distribution to cover the saved diameters of particles.restart_from; particle " +
-                                      std::to_string(i) + " has " + scene::format_value(2 * r) + " m"});
+      throw InputError(InputIssue{
+          s.resolved.file, 0, "particles.sizes",
+          "diameters " + scene::format_value(block.smallest_diameter()) + " to " + scene::format_value(block.largest_diameter()) + " m",
+          "expected the size distribution to cover the saved diameters of particles.restart_from; particle " + std::to_string(i) +
+              " has " + scene::format_value(2 * r) + " m" +
+              (2 * r < d_min ? " (a run saved before its growth_time was over holds particles below their full size)" : "")});
     const std::array<double, 3> x{position[3 * k], position[3 * k + 1], position[3 * k + 2]};
     if (s.domain)
       for (int d = 0; d < 3; ++d)

@@ -105,7 +105,8 @@ TEST(Restart, UnusableRestartsAreRefusedBeforeAnyStep)
       {{"particles.restart_from=" + (dir / "nowhere").string()}, "particles.restart_from", "expected a run directory"},
       {{from, "particles.initial_size_ratio=0.9", "particles.growth_time=0.01"}, "particles.initial_size_ratio", "expected 1"},
       // small_bed draws 2–3 mm: a distribution of 2.6–3 mm leaves some out.
-      {{from, "particles.sizes.media.diameter_min=2.6e-3", "particles.sizes.media.mean_diameter=2.8e-3"}, "particles.sizes",
+      {{from, "particles.sizes.media.diameter_min=2.6e-3", "particles.sizes.media.mean_diameter=2.8e-3"},
+       "particles.sizes = diameters 0.0026 to 0.003 m",
        "cover the saved diameters"},
       {{from, "domain.upper=[0.02, 0.02, 0.002]"}, "particles.restart_from", "inside the domain"},
       {{}, "particles.region", "expected a table [particles.region]"},
