@@ -88,7 +88,9 @@ def plot_power(runs, out):
         if "power" not in ts or not np.any(ts["power"]):
             continue
         summary = json.load(open(os.path.join(run, "summary.json")))
-        line, = ax.plot(ts["time"], ts["power"], label=label(run))
+        # Each row holds the mean over the steps since the previous row, so
+        # it is drawn as a level over that interval, not as a ramp to it.
+        line, = ax.plot(ts["time"], ts["power"], drawstyle="steps-pre", label=label(run))
         if "power_W_mean" in summary:
             start, end = summary["power_window_s"]
             ax.hlines(summary["power_W_mean"], start, end, colors=line.get_color(), linestyles="--")
