@@ -44,7 +44,30 @@ find_package(CGAL REQUIRED)
 # Parallel Delaunay (PFEM remeshing) when TBB is there; sequential otherwise.
 find_package(TBB QUIET)
 include(CGAL_TBB_support)
-find_package(HDF5 REQUIRED COMPONENTS C)
+# HDF5 linked statically where its static library is installed (Debian's
+# libhdf5-dev has one): the shared library needs libcurl for its S3 driver,
+# which millsim never uses, and with it 29 more libraries (TLS, Kerberos,
+# LDAP, ...) in every process, 6.6 MB resident (docs/performance.md, Memory).
+# --as-needed then leaves those out of the executables.
+option(MILLSIM_STATIC_HDF5 "Link HDF5 statically when its static library is installed" ON)
+if(MILLSIM_STATIC_HDF5)
+  if(HDF5_C_LIBRARY_hdf5 AND NOT HDF5_C_LIBRARY_hdf5 MATCHES "\\.a$")
+    unset(HDF5_C_LIBRARY_hdf5 CACHE)  # found shared by an earlier configure: look again
+  endif()
+  set(HDF5_USE_STATIC_LIBRARIES ON)
+  find_package(HDF5 QUIET COMPONENTS C)
+  if(NOT HDF5_FOUND)
+    message(STATUS "No static HDF5 library: linking the shared one")
+    unset(HDF5_USE_STATIC_LIBRARIES)
+    unset(HDF5_C_LIBRARY_hdf5 CACHE)
+  endif()
+endif()
+if(NOT HDF5_FOUND)
+  find_package(HDF5 REQUIRED COMPONENTS C)
+endif()
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  add_link_options(LINKER:--as-needed)
+endif()
 find_package(toml11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
