@@ -16,7 +16,6 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
   const auto force = state.force;
   const auto torque = state.torque;
   const auto mass = state.mass;
-  const auto inertia = state.inertia;
   const auto stiffness = state.stiffness_factor;
   const auto material = state.material;
   const auto offsets = list.offsets;
@@ -76,8 +75,8 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
               g.effective_mass = m_i * m_j * s_sum * inverse;
               g.radius_i = r_i;
               g.radius_j = r_j;
-              g.inertia_i = inertia(i);
-              g.inertia_j = inertia(j);
+              g.inertia_i = sphere_inertia(m_i, r_i);
+              g.inertia_j = sphere_inertia(m_j, r_j);
               const Real k_n = s_i * s_j * m_sum * inverse;
               Vec3 xi{slot.spring[0], slot.spring[1], slot.spring[2]};
               const ContactResult r =
@@ -112,12 +111,11 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
   return {total.max_ratio, total.worst, total.touching, 0, total.work};
 }
 
-WallContacts::WallContacts(std::size_t particle_count, std::size_t wall_count)
-    : particles_("millsim::wall_candidates", particle_count),
-      previous_particles_("millsim::wall_candidates_before", particle_count),
+WallContacts::WallContacts(std::size_t wall_count)
+    : particles_("millsim::wall_candidates", 0),
+      previous_particles_("millsim::wall_candidates_before", 0),
       history_("millsim::wall_history", 0, wall_count),
-      previous_history_("millsim::wall_history_before", 0, wall_count),
-      slot_of_("millsim::wall_slot_of", particle_count)
+      previous_history_("millsim::wall_history_before", 0, wall_count)
 {
 }
 
@@ -128,42 +126,58 @@ void WallContacts::update(const ParticleState& state, const View<AnalyticWall*>&
   previous_count_ = count_;
   const int wall_count = static_cast<int>(walls.extent(0));
 
-  // The particles near a wall, in index order.
+  // The particles near a wall, in index order: counted, then listed (in
+  // arrays sized by the count, with headroom, not by all the particles).
   const auto x = state.position;
+  const int n = static_cast<int>(state.size());
+  const auto near_a_wall = KOKKOS_LAMBDA(const int i)
+  {
+    const Vec3 x_i{x(i, 0), x(i, 1), x(i, 2)};
+    for (int k = 0; k < wall_count; ++k) {
+      Vec3 normal;
+      if (wall_gap(walls(k), x_i, normal) < x(i, 3) + margin) return true;
+    }
+    return false;
+  };
+  Kokkos::parallel_reduce(
+      "millsim::count_particles_near_walls", range(n), KOKKOS_LAMBDA(const int i, int& sum) { sum += near_a_wall(i) ? 1 : 0; }, count_);
+  if (particles_.extent(0) < static_cast<std::size_t>(count_)) {
+    // Release before allocating the larger ones; 20% headroom so that a bed
+    // settling against the walls does not reallocate at every rebuild.
+    const std::size_t capacity = static_cast<std::size_t>(count_ * 1.2) + 16;
+    particles_ = View<int*>();
+    history_ = View<WallContact**>();
+    particles_ = View<int*>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millsim::wall_candidates"), capacity);
+    history_ = View<WallContact**>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millsim::wall_history"), capacity, walls.extent(0));
+  }
   const auto particles = particles_;
-  count_ = 0;
   Kokkos::parallel_scan(
-      "millsim::particles_near_walls", range(state.size()),
-      KOKKOS_LAMBDA(const int i, int& next, const bool final) {
-        const Vec3 x_i{x(i, 0), x(i, 1), x(i, 2)};
-        bool near = false;
-        for (int k = 0; k < wall_count && !near; ++k) {
-          Vec3 n;
-          near = wall_gap(walls(k), x_i, n) < x(i, 3) + margin;
-        }
-        if (near) {
+      "millsim::particles_near_walls", range(n), KOKKOS_LAMBDA(const int i, int& next, const bool final) {
+        if (near_a_wall(i)) {
           if (final) particles(next) = i;
           ++next;
         }
-      },
-      count_);
-  if (history_.extent(0) < static_cast<std::size_t>(count_)) {
-    history_ = View<WallContact**>();  // release before allocating the larger one
-    history_ = View<WallContact**>("millsim::wall_history", static_cast<std::size_t>(count_ * 1.2) + 16, walls.extent(0));
-  }
+      });
 
-  // Carry each listed particle's history from its old slot, if it had one.
-  const auto slot_of = slot_of_;
+  // Carry each listed particle's history from its old slot, if it had one:
+  // the old list is in increasing (old) index order, so a binary search finds it.
   const auto before = previous_particles_;
-  Kokkos::deep_copy(slot_of, -1);
-  Kokkos::parallel_for(
-      "millsim::wall_slots_before", range(previous_count_), KOKKOS_LAMBDA(const int q) { slot_of(before(q)) = q; });
+  const int before_count = previous_count_;
   const auto history = history_;
   const auto history_before = previous_history_;
   Kokkos::parallel_for(
       "millsim::carry_wall_history", range(count_), KOKKOS_LAMBDA(const int q) {
-        const int old_slot = slot_of(permutation(particles(q)));
-        for (int k = 0; k < wall_count; ++k) history(q, k) = old_slot >= 0 ? history_before(old_slot, k) : WallContact{{0, 0, 0}, 0};
+        const int old_index = permutation(particles(q));
+        int lo = 0, hi = before_count;  // first slot with before(slot) >= old_index
+        while (lo < hi) {
+          const int mid = lo + (hi - lo) / 2;
+          if (before(mid) < old_index)
+            lo = mid + 1;
+          else
+            hi = mid;
+        }
+        const bool had_one = lo < before_count && before(lo) == old_index;
+        for (int k = 0; k < wall_count; ++k) history(q, k) = had_one ? history_before(lo, k) : WallContact{{0, 0, 0}, 0};
       });
 }
 
@@ -178,7 +192,6 @@ ContactSummary wall_contact_forces(const ParticleState& state, WallContacts& con
   const auto force = state.force;
   const auto torque = state.torque;
   const auto mass = state.mass;
-  const auto inertia = state.inertia;
   const auto stiffness = state.stiffness_factor;
   const auto material = state.material;
   const auto history_of = contacts.history();
@@ -210,7 +223,7 @@ ContactSummary wall_contact_forces(const ParticleState& state, WallContacts& con
           g.effective_mass = mass(i);
           g.radius_i = r_i;
           g.radius_j = 0;
-          g.inertia_i = inertia(i);
+          g.inertia_i = sphere_inertia(mass(i), r_i);
           g.inertia_j = 0;
           const Real s_w = wall.stiffness_per_radius * r_i + wall.stiffness_constant;
           const Real k_n = stiffness(i) * s_w / (stiffness(i) + s_w);

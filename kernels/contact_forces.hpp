@@ -88,7 +88,7 @@ struct WallContact {
 class WallContacts {
 public:
   WallContacts() = default;
-  WallContacts(std::size_t particle_count, std::size_t wall_count);
+  explicit WallContacts(std::size_t wall_count);
 
   // After a rebuild (which reordered the particles by `permutation`, new →
   // old index): lists the particles within `margin` of a wall and carries
@@ -105,7 +105,6 @@ private:
   int count_ = 0, previous_count_ = 0;
   View<int*> particles_, previous_particles_;
   View<WallContact**> history_, previous_history_;
-  View<int*> slot_of_;  // old particle index → its slot in previous_particles_, or -1
 };
 
 // Adds the forces and torques of the analytic walls on the listed particles.

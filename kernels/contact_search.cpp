@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace millsim {
@@ -110,26 +111,46 @@ KOKKOS_INLINE_FUNCTION typename Field::reference_type element(const Field& field
   }
 }
 
-// Reorders field (rank 1 or 2, at most 32 bytes per particle) by
-// permutation (new index → old index) through the scratch memory.
+// `count` values of type T laid over the search's scratch memory.
+template <class T>
+Kokkos::View<T*, DeviceType, Kokkos::MemoryTraits<Kokkos::Unmanaged>> in_scratch(const View<Real* [2]>& scratch, std::size_t count)
+{
+  return Kokkos::View<T*, DeviceType, Kokkos::MemoryTraits<Kokkos::Unmanaged>>(reinterpret_cast<T*>(scratch.data()), count);
+}
+
+// Reorders field (rank 1 or 2) by permutation (new index → old index)
+// through the scratch memory, as many columns at a time as fit in its 16
+// bytes per particle.
 template <class Field>
-void permute(const Field& field, const View<Real* [4]>& scratch, const View<int*>& permutation)
+void permute(const Field& field, const View<Real* [2]>& scratch, const View<int*>& permutation)
 {
   using Value = typename Field::non_const_value_type;
+  static_assert(sizeof(Value) <= 2 * sizeof(Real), "permute: one column wider than the scratch");
   const int n = static_cast<int>(permutation.extent(0));
-  const int width = Field::rank == 1 ? 1 : static_cast<int>(field.extent(1));
-  if (sizeof(Value) * width > sizeof(Real) * 4) throw std::logic_error("permute: field wider than the scratch");
-  const Kokkos::View<Value*, DeviceType, Kokkos::MemoryTraits<Kokkos::Unmanaged>> buffer(reinterpret_cast<Value*>(scratch.data()),
-                                                                                      static_cast<std::size_t>(n) * width);
-  Kokkos::parallel_for(
-      "millsim::permute_gather", range(n), KOKKOS_LAMBDA(const int i) {
-        const int from = permutation(i);
-        for (int c = 0; c < width; ++c) buffer(i * width + c) = element(field, from, c);
-      });
-  Kokkos::parallel_for(
-      "millsim::permute_store", range(n), KOKKOS_LAMBDA(const int i) {
-        for (int c = 0; c < width; ++c) element(field, i, c) = buffer(i * width + c);
-      });
+  const int columns = Field::rank == 1 ? 1 : static_cast<int>(field.extent(1));
+  const int per_pass = static_cast<int>(2 * sizeof(Real) / sizeof(Value));
+  for (int first = 0; first < columns; first += per_pass) {
+    const int width = columns - first < per_pass ? columns - first : per_pass;
+    const auto buffer = in_scratch<Value>(scratch, static_cast<std::size_t>(n) * width);
+    Kokkos::parallel_for(
+        "millsim::permute_gather", range(n), KOKKOS_LAMBDA(const int i) {
+          const int from = permutation(i);
+          for (int c = 0; c < width; ++c) buffer(i * width + c) = element(field, from, first + c);
+        });
+    Kokkos::parallel_for(
+        "millsim::permute_store", range(n), KOKKOS_LAMBDA(const int i) {
+          for (int c = 0; c < width; ++c) element(field, i, first + c) = buffer(i * width + c);
+        });
+  }
+}
+
+// The reference positions of the displacement check, in single precision in
+// the scratch (x, y, z and an unused fourth float per particle).
+using ReferencePositions = Kokkos::View<float* [4], DeviceType, Kokkos::MemoryTraits<Kokkos::Unmanaged>>;
+
+ReferencePositions reference_positions(const View<Real* [2]>& scratch)
+{
+  return ReferencePositions(reinterpret_cast<float*>(scratch.data()), scratch.extent(0));
 }
 
 NeighborList allocate_list(std::size_t particles, std::size_t slots)
@@ -148,12 +169,12 @@ ContactSearch::ContactSearch(const CellGrid& grid, Real skin, std::size_t partic
       permutation_("millsim::permutation", particle_count),
       cell_start_("millsim::cell_start", static_cast<std::size_t>(grid.cell_count()) + 1),
       current_(allocate_list(particle_count, 0)),
-      scratch_(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millsim::search_scratch"), particle_count),
-      carried_offsets_("millsim::carried_offsets", particle_count + 1)
+      // One row more than particles: the carried offsets need N + 1 ints.
+      scratch_(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millsim::search_scratch"), particle_count + 1)
 {
   if (particle_count >= (std::size_t(1) << 31)) throw std::length_error("more than 2^31 particles");
-  // No reference positions yet: far away, so the first check asks for a build.
-  Kokkos::deep_copy(scratch_, Real(1e300));
+  // No reference positions yet: infinitely far, so the first check asks for a build.
+  Kokkos::deep_copy(reference_positions(scratch_), std::numeric_limits<float>::infinity());
 }
 
 bool ContactSearch::needs_rebuild(const ParticleState& state, Real growth) const
@@ -161,14 +182,20 @@ bool ContactSearch::needs_rebuild(const ParticleState& state, Real growth) const
   const Real allowed = 0.5 * skin_ - growth;
   if (!(allowed > 0)) return true;
   const auto x = state.position;
-  const auto x0 = scratch_;  // the positions at the last build
-  const Real limit = allowed * allowed;
+  const auto x0 = reference_positions(scratch_);  // the positions at the last build, rounded to float
+  // Rounding a coordinate c to float moves it by at most |c|·2⁻²⁴, and the
+  // reference point by at most 2⁻²⁴·(|x0| + |y0| + |z0|): the true
+  // displacement is within the computed one plus that, so the computed one
+  // is held to allowed minus that.
+  const Real rounding = Real(1) / (1 << 24);
   int moved = 0;
   Kokkos::parallel_reduce(
       "millsim::displacement_check", range(state.size()),
       KOKKOS_LAMBDA(const int i, int& any) {
-        const Real dx = x(i, 0) - x0(i, 0), dy = x(i, 1) - x0(i, 1), dz = x(i, 2) - x0(i, 2);
-        if (!(dx * dx + dy * dy + dz * dz <= limit)) any = 1;
+        const Real x0x = x0(i, 0), x0y = x0(i, 1), x0z = x0(i, 2);
+        const Real dx = x(i, 0) - x0x, dy = x(i, 1) - x0y, dz = x(i, 2) - x0z;
+        const Real slack = allowed - rounding * (math::fabs(x0x) + math::fabs(x0y) + math::fabs(x0z));
+        if (!(slack > 0) || !(dx * dx + dy * dy + dz * dz <= slack * slack)) any = 1;
       },
       Kokkos::Max<int>(moved));
   return moved > 0;  // Max's identity is the smallest int
@@ -183,8 +210,7 @@ int ContactSearch::rebuild(ParticleState& state)
 
   // 1. Key = cell << 32 | index: a total order, so the sort (and with it every
   //    later result) is the same on any thread count or backend.
-  const Kokkos::View<std::uint64_t*, DeviceType, Kokkos::MemoryTraits<Kokkos::Unmanaged>> keys(
-      reinterpret_cast<std::uint64_t*>(scratch_.data()), static_cast<std::size_t>(n));
+  const auto keys = in_scratch<std::uint64_t>(scratch_, static_cast<std::size_t>(n));
   int outside = 0;
   Kokkos::parallel_reduce(
       "millsim::cell_keys", range(n),
@@ -224,10 +250,7 @@ int ContactSearch::rebuild(ParticleState& state)
   permute(state.position, scratch_, permutation);
   permute(state.velocity, scratch_, permutation);
   permute(state.angular_velocity, scratch_, permutation);
-  permute(state.force, scratch_, permutation);
-  permute(state.torque, scratch_, permutation);
   permute(state.mass, scratch_, permutation);
-  permute(state.inertia, scratch_, permutation);
   permute(state.stiffness_factor, scratch_, permutation);
   permute(state.material, scratch_, permutation);
   permute(state.id, scratch_, permutation);
@@ -235,7 +258,8 @@ int ContactSearch::rebuild(ParticleState& state)
   // 4. Set aside the history of the pairs in contact (old order): a pair out
   //    of contact has a zero spring, so only these carry anything over.
   const NeighborList old = current_;
-  const auto carried_offsets = carried_offsets_;
+  // Their offsets go in the scratch, free from here until step 5 is done.
+  const auto carried_offsets = in_scratch<int>(scratch_, static_cast<std::size_t>(n) + 1);
   int carried_total = 0;
   Kokkos::parallel_scan(
       "millsim::carried_offsets", Kokkos::RangePolicy<ExecutionSpace>(0, n + 1),
@@ -280,9 +304,9 @@ int ContactSearch::rebuild(ParticleState& state)
       },
       total);
   if (current_.slots.extent(0) < static_cast<std::size_t>(total)) {
-    // Grow with 10% headroom so a slowly densifying bed does not reallocate on
+    // Grow with 5% headroom so a slowly densifying bed does not reallocate on
     // every rebuild; the old slots are released first.
-    const std::size_t slots = static_cast<std::size_t>(total * 1.1) + 16;
+    const std::size_t slots = static_cast<std::size_t>(total * 1.05) + 16;
     current_.slots = View<PairSlot*>();
     current_.slots = View<PairSlot*>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millsim::neighbor_slots"), slots);
   }
@@ -318,7 +342,11 @@ int ContactSearch::rebuild(ParticleState& state)
 
   // Between rebuilds the scratch holds the reference positions of the
   // displacement check.
-  Kokkos::deep_copy(scratch_, state.position);
+  const auto x0 = reference_positions(scratch_);
+  Kokkos::parallel_for(
+      "millsim::reference_positions", range(n), KOKKOS_LAMBDA(const int i) {
+        for (int d = 0; d < 3; ++d) x0(i, d) = static_cast<float>(x(i, d));
+      });
   return outside;
 }
 

@@ -113,8 +113,9 @@ public:
   // gap closes by both displacements and both growths).
   bool needs_rebuild(const ParticleState& state, Real growth = 0) const;
 
-  // Sorts the particles by cell (permuting every field of `state`), rebuilds
-  // the neighbour list and carries the spring history over. The list's
+  // Sorts the particles by cell (permuting every field of `state` except
+  // force and torque, which the contact forces after every rebuild set
+  // anew), rebuilds the neighbour list and carries the spring history over. The list's
   // cell_start and colouring describe the new order. Returns the number of
   // particles outside the grid (they make the run fail).
   int rebuild(ParticleState& state);
@@ -134,14 +135,16 @@ private:
   View<int*> permutation_;  // new index → old index
   View<int*> cell_start_;   // cell_count + 1
   NeighborList current_;
-  // 32 bytes per particle: within a rebuild first the sort keys, then each
-  // field on its way to the new order; between rebuilds the positions at the
-  // last build, for the displacement check.
-  View<Real* [4]> scratch_;
+  // 16 bytes per particle: within a rebuild first the sort keys, then each
+  // field, 16 bytes of it at a time, on its way to the new order, then the
+  // offsets of the carried histories (below); between rebuilds the positions
+  // at the last build in single precision, for the displacement check (which
+  // allows for their rounding).
+  View<Real* [2]> scratch_;
   // The history of the pairs in contact at a rebuild (only those carry a
-  // spring), in the old order: carried_offsets_ like NeighborList::offsets,
-  // carried_ partner and spring. The old list itself is then overwritten.
-  View<int*> carried_offsets_;
+  // spring), in the old order, partner and spring, at offsets like
+  // NeighborList::offsets (in the scratch). The old list itself is then
+  // overwritten.
   View<PairSlot*> carried_;
 };
 

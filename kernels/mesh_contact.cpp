@@ -109,7 +109,6 @@ MeshContactSummary mesh_contact_forces(const ParticleState& state, MeshWalls& wa
   const auto force = state.force;
   const auto torque = state.torque;
   const auto mass = state.mass;
-  const auto inertia = state.inertia;
   const auto stiffness = state.stiffness_factor;
   const auto material = state.material;
   const auto parts = walls.parts;
@@ -251,7 +250,7 @@ MeshContactSummary mesh_contact_forces(const ParticleState& state, MeshWalls& wa
           g.effective_mass = m_i;
           g.radius_i = r_i;
           g.radius_j = 0;
-          g.inertia_i = inertia(i);
+          g.inertia_i = sphere_inertia(m_i, r_i);
           g.inertia_j = 0;
           const Real s_w = part.stiffness_per_radius * r_i + part.stiffness_constant;
           const Real k_n = s_i * s_w / (s_i + s_w);

@@ -8,18 +8,19 @@ namespace {
 // Spheres: the inertia tensor is isotropic, so Euler's equations reduce to
 // dω/dt = T/I with no gyroscopic term.
 struct Kick {
+  View<Real* [4]> position;  // for the radius in column 3
   View<Real* [3]> velocity, angular_velocity, force, torque;
-  View<Real*> mass, inertia;
+  View<Real*> mass;
   Real tau;  // s
   Real g[3];
 
   Kick(const ParticleState& state, const Vector3& gravity, Real duration)
-      : velocity(state.velocity),
+      : position(state.position),
+        velocity(state.velocity),
         angular_velocity(state.angular_velocity),
         force(state.force),
         torque(state.torque),
         mass(state.mass),
-        inertia(state.inertia),
         tau(duration),
         g{gravity[0], gravity[1], gravity[2]}
   {
@@ -28,7 +29,7 @@ struct Kick {
   KOKKOS_INLINE_FUNCTION void operator()(const int i) const
   {
     const Real inv_mass = Real(1) / mass(i);
-    const Real inv_inertia = Real(1) / inertia(i);
+    const Real inv_inertia = Real(1) / sphere_inertia(mass(i), position(i, 3));
     for (int d = 0; d < 3; ++d) {
       velocity(i, d) += tau * (force(i, d) * inv_mass + g[d]);
       angular_velocity(i, d) += tau * torque(i, d) * inv_inertia;

@@ -6,14 +6,12 @@ void scale_particle_size(const ParticleState& state, Real factor, bool stiffness
 {
   const auto x = state.position;
   const auto mass = state.mass;
-  const auto inertia = state.inertia;
   const auto stiffness = state.stiffness_factor;
-  const Real f3 = factor * factor * factor, f5 = f3 * factor * factor, fs = stiffness_with_radius ? factor : Real(1);
+  const Real f3 = factor * factor * factor, fs = stiffness_with_radius ? factor : Real(1);
   Kokkos::parallel_for(
       "millsim::scale_particle_size", range(state.size()), KOKKOS_LAMBDA(const int i) {
         x(i, 3) *= factor;
         mass(i) *= f3;
-        inertia(i) *= f5;
         stiffness(i) *= fs;
       });
 }

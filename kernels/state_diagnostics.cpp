@@ -50,7 +50,6 @@ ParticleTotals particle_totals(const ParticleState& state, const Vector3& gravit
   const auto velocity = state.velocity;
   const auto angular_velocity = state.angular_velocity;
   const auto mass = state.mass;
-  const auto inertia = state.inertia;
   TotalsSum sum;
   Kokkos::parallel_reduce(
       "millsim::particle_totals", range(state.size()),
@@ -60,7 +59,7 @@ ParticleTotals particle_totals(const ParticleState& state, const Vector3& gravit
         const Real w2 = angular_velocity(i, 0) * angular_velocity(i, 0) + angular_velocity(i, 1) * angular_velocity(i, 1) +
                         angular_velocity(i, 2) * angular_velocity(i, 2);
         acc.kinetic += Real(0.5) * m * v2;
-        acc.rotational += Real(0.5) * inertia(i) * w2;
+        acc.rotational += Real(0.5) * sphere_inertia(m, position(i, 3)) * w2;
         acc.potential -= m * (gx * position(i, 0) + gy * position(i, 1) + gz * position(i, 2));
         acc.px += m * velocity(i, 0);
         acc.py += m * velocity(i, 1);
@@ -83,7 +82,7 @@ Real half_step_power_correction(const ParticleState& state, const Vector3& gravi
   const auto f = state.force;
   const auto t = state.torque;
   const auto m = state.mass;
-  const auto inertia = state.inertia;
+  const auto x = state.position;
   const Real gx = gravity[0], gy = gravity[1], gz = gravity[2];
   Real sum = 0;
   Kokkos::parallel_reduce(
@@ -91,7 +90,7 @@ Real half_step_power_correction(const ParticleState& state, const Vector3& gravi
       KOKKOS_LAMBDA(const int i, Real& acc) {
         const Real fx = f(i, 0), fy = f(i, 1), fz = f(i, 2);
         acc += (fx * fx + fy * fy + fz * fz) / m(i) + fx * gx + fy * gy + fz * gz +
-               (t(i, 0) * t(i, 0) + t(i, 1) * t(i, 1) + t(i, 2) * t(i, 2)) / inertia(i);
+               (t(i, 0) * t(i, 0) + t(i, 1) * t(i, 1) + t(i, 2) * t(i, 2)) / sphere_inertia(m(i), x(i, 3));
       },
       sum);
   return sum;

@@ -17,7 +17,6 @@ ParticleState upload_particles(const InitialParticles& initial)
   auto velocity = Kokkos::create_mirror_view(state.velocity);
   auto spin = Kokkos::create_mirror_view(state.angular_velocity);
   auto mass = Kokkos::create_mirror_view(state.mass);
-  auto inertia = Kokkos::create_mirror_view(state.inertia);
   auto material = Kokkos::create_mirror_view(state.material);
   auto stiffness = Kokkos::create_mirror_view(state.stiffness_factor);
   auto id = Kokkos::create_mirror_view(state.id);
@@ -31,7 +30,6 @@ ParticleState upload_particles(const InitialParticles& initial)
     }
     position(i, 3) = r;
     mass(i) = m;
-    inertia(i) = 0.4 * m * r * r;
     material(i) = initial.material[i];
     stiffness(i) = initial.stiffness_factor.empty() ? 0.0 : initial.stiffness_factor[i];
     id(i) = static_cast<int>(i);
@@ -40,7 +38,6 @@ ParticleState upload_particles(const InitialParticles& initial)
   Kokkos::deep_copy(state.velocity, velocity);
   Kokkos::deep_copy(state.angular_velocity, spin);
   Kokkos::deep_copy(state.mass, mass);
-  Kokkos::deep_copy(state.inertia, inertia);
   Kokkos::deep_copy(state.material, material);
   Kokkos::deep_copy(state.stiffness_factor, stiffness);
   Kokkos::deep_copy(state.id, id);

@@ -38,7 +38,7 @@ DemModel::DemModel(const scene::Scene& scene, ParticleState& state, const MeshPa
       largest_radius_(0.5 * scene.particles->largest_diameter() * scene.particles->initial_size_ratio),
       domain_(*scene.domain)
 {
-  if (walls_device_.extent(0) > 0) wall_contacts_ = WallContacts(state.size(), walls_device_.extent(0));
+  if (walls_device_.extent(0) > 0) wall_contacts_ = WallContacts(walls_device_.extent(0));
   if (!meshes.parts.empty()) {
     std::vector<coupling::MeshPartInput> inputs;
     for (const auto& part : meshes.parts) {

@@ -252,7 +252,7 @@ TEST(WallContacts, HistoryFollowsItsParticleThroughARebuild)
   auto host_walls = Kokkos::create_mirror_view(walls);
   host_walls(0) = AnalyticWall{WallShape::plane, {0, 0, 0}, {0, 0, 1}, 0, 0, 0, 0, 0};
   Kokkos::deep_copy(walls, host_walls);
-  WallContacts contacts(p.radius.size(), 1);
+  WallContacts contacts(1);
   search.rebuild(state);
   contacts.update(state, walls, skin, search.permutation());
   ASSERT_GT(contacts.count(), 20);

@@ -78,7 +78,6 @@ TEST(MotionIntegration, ConstantForceAndTorqueMatchClosedForm)
   const auto initial = spread_of_particles(5);
   ParticleState state = coupling::upload_particles(initial);
   auto mass = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state.mass);
-  auto inertia = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state.inertia);
   const Vector3 no_gravity{0, 0, 0};
   const Vector3 force{1e-3, 0, -2e-3};  // N
   const Vector3 torque{0, 1e-9, 3e-9};  // N·m
@@ -98,7 +97,6 @@ TEST(MotionIntegration, ConstantForceAndTorqueMatchClosedForm)
     const double r = initial.radius[i];
     const double m = 3900 * 4.0 / 3.0 * M_PI * r * r * r;
     EXPECT_NEAR(mass(i), m, 1e-15 * m);
-    EXPECT_NEAR(inertia(i), 0.4 * m * r * r, 1e-15 * m * r * r);
     for (int d = 0; d < 3; ++d) {
       const double x_exact = initial.position[i][d] + initial.velocity[i][d] * t + 0.5 * force[d] / m * t * t;
       EXPECT_NEAR(x(i, d), x_exact, round_off_bound(steps, std::abs(x_exact)));

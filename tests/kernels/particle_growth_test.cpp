@@ -27,14 +27,12 @@ TEST(ParticleGrowth, SizeDependentFieldsFollowTheRadius)
     scale_particle_size(state, 1.02, with_radius);
     auto x = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state.position);
     auto m = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state.mass);
-    auto inertia = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state.inertia);
     auto s = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state.stiffness_factor);
     for (int i = 0; i < 2; ++i) {
       const double r = p.radius[i] * 1.05 * 1.02, mass = p.density[i] * 4.0 / 3.0 * M_PI * r * r * r;
       // Products of a few factors: round-off only.
       EXPECT_NEAR(x(i, 3), r, 1e-15 * r);
       EXPECT_NEAR(m(i), mass, 1e-14 * mass);
-      EXPECT_NEAR(inertia(i), 0.4 * mass * r * r, 1e-14 * inertia(i));
       EXPECT_NEAR(s(i), with_radius ? 5e7 * r : 2e4, 1e-14 * s(i));
       EXPECT_EQ(x(i, 0), p.position[i][0]);  // centres stay
     }

@@ -51,7 +51,7 @@ public:
     auto host_walls = Kokkos::create_mirror_view(walls_);
     for (std::size_t k = 0; k < walls.size(); ++k) host_walls(k) = walls[k];
     Kokkos::deep_copy(walls_, host_walls);
-    if (!walls.empty()) wall_contacts_ = WallContacts(particles.radius.size(), walls.size());
+    if (!walls.empty()) wall_contacts_ = WallContacts(walls.size());
     spectrum_.lowest_energy = 1e-15;
     spectrum_.bins_per_decade = 10;
     spectrum_.counts = View<long long*>("test::spectrum", 160);
