@@ -32,9 +32,8 @@ struct Field {
   }
 };
 
-// Rows per block of a deferred field (4096: 96 kB of a vector field; larger
-// blocks cost memory and write no faster).
-constexpr std::size_t frame_block_rows = 4096;
+// Rows per block of a deferred field (16 384: 384 kB of a vector field).
+constexpr std::size_t frame_block_rows = 16384;
 
 struct PointSet {
   std::string name;                // HDF5 group and ParaView block name

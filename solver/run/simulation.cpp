@@ -24,6 +24,9 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 namespace millsim::run {
 
@@ -107,6 +110,14 @@ public:
       // The world first: insertion can still find the scene unusable (exit 2)
       // before anything is written.
       world_ = build_world(scene_);
+#ifdef __GLIBC__
+      // The insertion's host arrays are freed by now, but glibc keeps their
+      // pages where they fall between live blocks (its mmap threshold grows
+      // after the first large free), and the run's own arrays then come from
+      // fresh pages: handing them back here lowers the peak of 1e6 beads
+      // from 320 to 273 MB (docs/performance.md, Memory).
+      malloc_trim(0);
+#endif
       if (scene_.particles) {
         dem_.emplace(scene_, world_.particles, world_.meshes);
         power_.emplace(scene_.power_window_start);
