@@ -2,6 +2,7 @@
 #include "contact_sums.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace millsim {
 
@@ -114,61 +115,97 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
 WallContacts::WallContacts(std::size_t wall_count)
     : particles_("millsim::wall_candidates", 0),
       previous_particles_("millsim::wall_candidates_before", 0),
-      history_("millsim::wall_history", 0, wall_count),
-      previous_history_("millsim::wall_history_before", 0, wall_count)
+      offsets_("millsim::wall_contact_offsets", 1),
+      previous_offsets_("millsim::wall_contact_offsets_before", 1),
+      contacts_("millsim::wall_contacts", 0),
+      previous_contacts_("millsim::wall_contacts_before", 0)
 {
+  if (wall_count >= (std::size_t(1) << 31)) throw std::length_error("more than 2^31 analytic walls");
 }
+
+namespace {
+
+// Grows `view` to hold at least `count` entries; released before the larger
+// one is allocated, and with 20% headroom so that a bed settling against the
+// walls does not reallocate at every rebuild.
+template <class T>
+void reserve(View<T*>& view, std::size_t count, const char* label)
+{
+  if (view.extent(0) >= count) return;
+  view = View<T*>();
+  view = View<T*>(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(label)), static_cast<std::size_t>(count * 1.2) + 16);
+}
+
+}  // namespace
 
 void WallContacts::update(const ParticleState& state, const View<AnalyticWall*>& walls, Real margin, const View<int*>& permutation)
 {
   std::swap(particles_, previous_particles_);
-  std::swap(history_, previous_history_);
+  std::swap(offsets_, previous_offsets_);
+  std::swap(contacts_, previous_contacts_);
   previous_count_ = count_;
   const int wall_count = static_cast<int>(walls.extent(0));
 
-  // The particles near a wall, in index order: counted, then listed (in
-  // arrays sized by the count, with headroom, not by all the particles).
   const auto x = state.position;
   const int n = static_cast<int>(state.size());
-  const auto near_a_wall = KOKKOS_LAMBDA(const int i)
+  const auto near = KOKKOS_LAMBDA(const int i, const int k)
   {
-    const Vec3 x_i{x(i, 0), x(i, 1), x(i, 2)};
-    for (int k = 0; k < wall_count; ++k) {
-      Vec3 normal;
-      if (wall_gap(walls(k), x_i, normal) < x(i, 3) + margin) return true;
-    }
-    return false;
+    Vec3 normal;
+    return wall_gap(walls(k), Vec3{x(i, 0), x(i, 1), x(i, 2)}, normal) < x(i, 3) + margin;
   };
+  const auto walls_near = KOKKOS_LAMBDA(const int i)
+  {
+    int c = 0;
+    for (int k = 0; k < wall_count; ++k) c += near(i, k) ? 1 : 0;
+    return c;
+  };
+
+  // The particles near a wall, in index order, each with its number of walls
+  // near (counted, then listed, in arrays sized by the count, not by all the
+  // particles); the numbers then become offsets.
   Kokkos::parallel_reduce(
-      "millsim::count_particles_near_walls", range(n), KOKKOS_LAMBDA(const int i, int& sum) { sum += near_a_wall(i) ? 1 : 0; }, count_);
-  if (particles_.extent(0) < static_cast<std::size_t>(count_)) {
-    // Release before allocating the larger ones; 20% headroom so that a bed
-    // settling against the walls does not reallocate at every rebuild.
-    const std::size_t capacity = static_cast<std::size_t>(count_ * 1.2) + 16;
-    particles_ = View<int*>();
-    history_ = View<WallContact**>();
-    particles_ = View<int*>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millsim::wall_candidates"), capacity);
-    history_ = View<WallContact**>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millsim::wall_history"), capacity, walls.extent(0));
-  }
+      "millsim::count_particles_near_walls", range(n), KOKKOS_LAMBDA(const int i, int& sum) { sum += walls_near(i) > 0 ? 1 : 0; },
+      count_);
+  reserve(particles_, static_cast<std::size_t>(count_), "millsim::wall_candidates");
+  reserve(offsets_, static_cast<std::size_t>(count_) + 1, "millsim::wall_contact_offsets");
   const auto particles = particles_;
+  const auto offsets = offsets_;
   Kokkos::parallel_scan(
       "millsim::particles_near_walls", range(n), KOKKOS_LAMBDA(const int i, int& next, const bool final) {
-        if (near_a_wall(i)) {
-          if (final) particles(next) = i;
+        const int c = walls_near(i);
+        if (c > 0) {
+          if (final) {
+            particles(next) = i;
+            offsets(next) = c;
+          }
           ++next;
         }
       });
+  const int count = count_;
+  int total = 0;
+  Kokkos::parallel_scan(
+      "millsim::wall_contact_offsets", Kokkos::RangePolicy<ExecutionSpace>(0, count + 1),
+      KOKKOS_LAMBDA(const int q, int& sum, const bool final) {
+        const int c = q < count ? offsets(q) : 0;
+        if (final) offsets(q) = sum;
+        sum += c;
+      },
+      total);
+  reserve(contacts_, static_cast<std::size_t>(total), "millsim::wall_contacts");
 
-  // Carry each listed particle's history from its old slot, if it had one:
-  // the old list is in increasing (old) index order, so a binary search finds it.
+  // Each listed pair takes its history from the old list if it was there:
+  // the old candidates are in increasing (old) index order, so a binary
+  // search finds the particle, and its few walls are scanned.
   const auto before = previous_particles_;
+  const auto offsets_before = previous_offsets_;
+  const auto contacts_before = previous_contacts_;
   const int before_count = previous_count_;
-  const auto history = history_;
-  const auto history_before = previous_history_;
+  const auto contacts = contacts_;
   Kokkos::parallel_for(
-      "millsim::carry_wall_history", range(count_), KOKKOS_LAMBDA(const int q) {
-        const int old_index = permutation(particles(q));
-        int lo = 0, hi = before_count;  // first slot with before(slot) >= old_index
+      "millsim::carry_wall_history", range(count), KOKKOS_LAMBDA(const int q) {
+        const int i = particles(q);
+        const int old_index = permutation(i);
+        int lo = 0, hi = before_count;  // first candidate with before(lo) >= old_index
         while (lo < hi) {
           const int mid = lo + (hi - lo) / 2;
           if (before(mid) < old_index)
@@ -176,8 +213,17 @@ void WallContacts::update(const ParticleState& state, const View<AnalyticWall*>&
           else
             hi = mid;
         }
-        const bool had_one = lo < before_count && before(lo) == old_index;
-        for (int k = 0; k < wall_count; ++k) history(q, k) = had_one ? history_before(lo, k) : WallContact{{0, 0, 0}, 0};
+        int o = 0, o_end = 0;  // the old contacts of this particle, in wall order
+        if (lo < before_count && before(lo) == old_index) {
+          o = offsets_before(lo);
+          o_end = offsets_before(lo + 1);
+        }
+        int e = offsets(q);
+        for (int k = 0; k < wall_count; ++k) {
+          if (!near(i, k)) continue;
+          while (o < o_end && contacts_before(o).wall() < k) ++o;
+          contacts(e++) = o < o_end && contacts_before(o).wall() == k ? contacts_before(o) : WallContact::fresh(k);
+        }
       });
 }
 
@@ -194,8 +240,8 @@ ContactSummary wall_contact_forces(const ParticleState& state, WallContacts& con
   const auto mass = state.mass;
   const auto stiffness = state.stiffness_factor;
   const auto material = state.material;
-  const auto history_of = contacts.history();
-  const int wall_count = static_cast<int>(walls.extent(0));
+  const auto offsets = contacts.offsets();
+  const auto wall_contacts = contacts.contacts();
 
   ContactSums sums;
   Kokkos::parallel_reduce(
@@ -205,15 +251,16 @@ ContactSummary wall_contact_forces(const ParticleState& state, WallContacts& con
         const Vec3 x_i = row(x, i), v_i = row(v, i), w_i = row(w, i);
         const Real r_i = x(i, 3);
         Vec3 f{0, 0, 0}, t{0, 0, 0};
-        for (int k = 0; k < wall_count; ++k) {
+        for (int e = offsets(q); e < offsets(q + 1); ++e) {
+          WallContact& h = wall_contacts(e);
+          const int k = h.wall();
           const AnalyticWall& wall = walls(k);
           Vec3 n;
           const Real gap = wall_gap(wall, x_i, n);
           const Real overlap = r_i - gap;
-          WallContact& h = history_of(q, k);
           if (!(overlap > 0)) {
-            if (h.touching) {  // write the history only when a contact ends
-              h = WallContact{{0, 0, 0}, 0};
+            if (h.touching()) {  // write the history only when a contact ends
+              h = WallContact::fresh(k);
             }
             continue;
           }
@@ -230,7 +277,7 @@ ContactSummary wall_contact_forces(const ParticleState& state, WallContacts& con
           Vec3 xi{h.spring[0], h.spring[1], h.spring[2]};
           const ContactResult r =
               linear_contact(law_parameters(pairs(material(i), wall.material), k_n), g, v_i, w_i, Vec3{0, 0, 0}, Vec3{0, 0, 0}, dt, xi);
-          h = WallContact{{static_cast<float>(xi.x), static_cast<float>(xi.y), static_cast<float>(xi.z)}, 1};
+          h = WallContact{{static_cast<float>(xi.x), static_cast<float>(xi.y), static_cast<float>(xi.z)}, h.link | 1u};
           f = f + r.force;
           t = t + r.torque_i;
           acc.record_overlap(overlap, r_i, i, r.absorbed_power * dt);

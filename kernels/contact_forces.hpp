@@ -74,37 +74,46 @@ KOKKOS_INLINE_FUNCTION Real wall_gap(const AnalyticWall& wall, const Vec3& x, Ve
   return wall.media_inside ? wall.radius - rho : rho - wall.radius;
 }
 
-// Tangential history of one particle against one analytic wall, 16 bytes
-// (single-precision spring, as in PairSlot).
+// Tangential history of one particle against one analytic wall it is near,
+// 16 bytes (single-precision spring, as in PairSlot).
 struct WallContact {
-  float spring[3];         // m
-  std::uint32_t touching;  // 1 while the particle overlaps the wall
+  float spring[3];     // m
+  std::uint32_t link;  // wall index << 1 | touching (1 while the particle overlaps the wall)
+
+  KOKKOS_INLINE_FUNCTION int wall() const { return static_cast<int>(link >> 1); }
+  KOKKOS_INLINE_FUNCTION bool touching() const { return (link & 1u) != 0; }
+  KOKKOS_INLINE_FUNCTION static WallContact fresh(int wall) { return {{0, 0, 0}, static_cast<std::uint32_t>(wall) << 1}; }
 };
 
 // The particles that may touch an analytic wall until the next rebuild of the
-// contact search, with their history against each wall. Only these carry a
-// history (a particle far from every wall has none), so the memory goes with
-// the beads near the walls, not with all of them.
+// contact search, each with one history per wall it is near. Only these carry
+// a history (a particle far from every wall has none, and a particle near one
+// wall of a box has one, not one per wall), so the memory goes with the beads
+// near the walls, not with all of them.
 class WallContacts {
 public:
   WallContacts() = default;
   explicit WallContacts(std::size_t wall_count);
 
   // After a rebuild (which reordered the particles by `permutation`, new →
-  // old index): lists the particles within `margin` of a wall and carries
-  // the history of those listed before. With margin = skin: a particle moves
-  // less than half the skin before the next rebuild, so no other particle can
-  // reach a (static) wall in between.
+  // old index): lists the particles within `margin` of a wall, and for each
+  // the walls it is within `margin` of, carrying the history of the pairs
+  // listed before. With margin = skin: a particle moves less than half the
+  // skin before the next rebuild, so it cannot reach a (static) wall it was
+  // not listed against.
   void update(const ParticleState& state, const View<AnalyticWall*>& walls, Real margin, const View<int*>& permutation);
 
   int count() const { return count_; }
-  const View<int*>& particles() const { return particles_; }      // [candidate] → particle index
-  const View<WallContact**>& history() const { return history_; }  // [candidate][wall]
+  const View<int*>& particles() const { return particles_; }  // [candidate] → particle index, increasing
+  // Candidate q's contacts are contacts()(offsets()(q)) .. contacts()(offsets()(q + 1) − 1), in wall order.
+  const View<int*>& offsets() const { return offsets_; }
+  const View<WallContact*>& contacts() const { return contacts_; }
 
 private:
   int count_ = 0, previous_count_ = 0;
   View<int*> particles_, previous_particles_;
-  View<WallContact**> history_, previous_history_;
+  View<int*> offsets_, previous_offsets_;
+  View<WallContact*> contacts_, previous_contacts_;
 };
 
 // Adds the forces and torques of the analytic walls on the listed particles.

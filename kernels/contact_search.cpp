@@ -271,10 +271,11 @@ int ContactSearch::rebuild(ParticleState& state)
         sum += c;
       },
       carried_total);
-  if (carried_.extent(0) < static_cast<std::size_t>(carried_total))
-    carried_ = View<PairSlot*>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millsim::carried_history"),
-                               static_cast<std::size_t>(carried_total * 1.2) + 16);
-  const auto carried = carried_;
+  // Held only for this rebuild: released when it returns, so its memory (one
+  // slot per touching pair) is free again for what the run allocates between
+  // rebuilds (a frame's blocks), and the two do not add up in the peak.
+  const View<PairSlot*> carried(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millsim::carried_history"),
+                                static_cast<std::size_t>(carried_total));
   Kokkos::parallel_for(
       "millsim::carry_history", range(n), KOKKOS_LAMBDA(const int i) {
         int to = carried_offsets(i);

@@ -137,15 +137,12 @@ private:
   NeighborList current_;
   // 16 bytes per particle: within a rebuild first the sort keys, then each
   // field, 16 bytes of it at a time, on its way to the new order, then the
-  // offsets of the carried histories (below); between rebuilds the positions
+  // offsets of the histories carried over (those of the pairs in contact,
+  // set aside in the old order while the old list is overwritten, in an
+  // array that lives only for the rebuild); between rebuilds the positions
   // at the last build in single precision, for the displacement check (which
   // allows for their rounding).
   View<Real* [2]> scratch_;
-  // The history of the pairs in contact at a rebuild (only those carry a
-  // spring), in the old order, partner and spring, at offsets like
-  // NeighborList::offsets (in the scratch). The old list itself is then
-  // overwritten.
-  View<PairSlot*> carried_;
 };
 
 }  // namespace millsim

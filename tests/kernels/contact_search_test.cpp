@@ -226,67 +226,113 @@ TEST(CellColouring, UnitsOfOneClassNeverWriteToTheSameParticle)
 namespace millsim {
 namespace {
 
-// Each listed particle's history with the first wall set to (its id, 0, 0),
+// Each listed contact's history set to (its particle's id, its wall, 0),
 // touching (a free function: see label_springs).
 void label_wall_history(const WallContacts& contacts, const View<int*>& id)
 {
   const auto listed = contacts.particles();
-  const auto history = contacts.history();
+  const auto offsets = contacts.offsets();
+  const auto history = contacts.contacts();
   Kokkos::parallel_for(
       "test::label_wall_history", range(contacts.count()), KOKKOS_LAMBDA(const int q) {
-        history(q, 0) = WallContact{{static_cast<float>(id(listed(q))), 0, 0}, 1};
+        for (int e = offsets(q); e < offsets(q + 1); ++e) {
+          const int k = history(e).wall();
+          history(e) = WallContact{{static_cast<float>(id(listed(q))), static_cast<float>(k), 0}, history(e).link | 1u};
+        }
       });
 }
 
-TEST(WallContacts, HistoryFollowsItsParticleThroughARebuild)
+// (id, wall) of every listed contact, with its history.
+std::map<std::pair<int, int>, WallContact> listed_wall_contacts(const WallContacts& contacts, const View<int*>& id)
 {
-  // Random particles in a 2 cm box with a floor at z = 0: those within the
-  // skin of the floor are listed. Label each listed history with its
-  // particle's id, reorder the particles with a rebuild, and check the
-  // labels came along (and that particles newly near the floor start empty).
+  auto ids = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), id);
+  auto near = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), contacts.particles());
+  auto offsets = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), contacts.offsets());
+  auto history = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), contacts.contacts());
+  std::map<std::pair<int, int>, WallContact> listed;
+  for (int q = 0; q < contacts.count(); ++q) {
+    if (q > 0) {
+      EXPECT_LT(near(q - 1), near(q)) << "candidates in increasing index order";
+    }
+    EXPECT_LT(offsets(q), offsets(q + 1)) << "a candidate is near at least one wall";
+    for (int e = offsets(q); e < offsets(q + 1); ++e) {
+      if (e > offsets(q)) {
+        EXPECT_LT(history(e - 1).wall(), history(e).wall()) << "a candidate's walls in order";
+      }
+      listed[{ids(near(q)), history(e).wall()}] = history(e);
+    }
+  }
+  return listed;
+}
+
+TEST(WallContacts, HistoryFollowsItsParticleAndWallThroughARebuild)
+{
+  // Random particles in a 2 cm box, with a floor at z = 0 and a side wall at
+  // x = 0: each particle within the skin of a wall is listed with a history
+  // for that wall only (the corner's particles for both). Label each history
+  // with its particle's id and wall, reorder the particles with a rebuild,
+  // and check the labels came along (and that pairs newly near start empty).
   const auto p = random_particles(2000, 33);
   ParticleState state = coupling::upload_particles(p);
   const Real skin = 0.6e-3;
   ContactSearch search = box_search(p, skin);
-  View<AnalyticWall*> walls("test::floor", 1);
+  View<AnalyticWall*> walls("test::floor_and_side", 2);
   auto host_walls = Kokkos::create_mirror_view(walls);
   host_walls(0) = AnalyticWall{WallShape::plane, {0, 0, 0}, {0, 0, 1}, 0, 0, 0, 0, 0};
+  host_walls(1) = AnalyticWall{WallShape::plane, {0, 0, 0}, {1, 0, 0}, 0, 0, 0, 0, 0};
   Kokkos::deep_copy(walls, host_walls);
-  WallContacts contacts(1);
+  // Whether a particle is within `margin` of wall k, on the host.
+  auto host_x = Kokkos::create_mirror_view(state.position);
+  auto host_id = Kokkos::create_mirror_view(state.id);
+  const auto expected_pairs = [&](Real margin) {
+    Kokkos::deep_copy(host_x, state.position);
+    Kokkos::deep_copy(host_id, state.id);
+    std::set<std::pair<int, int>> pairs;
+    for (std::size_t i = 0; i < state.size(); ++i) {
+      if (host_x(i, 2) < host_x(i, 3) + margin) pairs.insert({host_id(i), 0});
+      if (host_x(i, 0) < host_x(i, 3) + margin) pairs.insert({host_id(i), 1});
+    }
+    return pairs;
+  };
+  WallContacts contacts(2);
   search.rebuild(state);
   contacts.update(state, walls, skin, search.permutation());
-  ASSERT_GT(contacts.count(), 20);
   label_wall_history(contacts, state.id);
-  std::set<int> labelled;
-  {
-    auto ids = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state.id);
-    auto near = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), contacts.particles());
-    for (int q = 0; q < contacts.count(); ++q) labelled.insert(ids(near(q)));
-  }
-  // Move everything down by 0.4 skin (more particles come near the floor)
-  // and sideways, then force a rebuild with one particle moved far.
-  shift(state.position, 0.3 * skin, -0.4 * skin, 0.6 * skin);
+  std::set<std::pair<int, int>> labelled;
+  for (const auto& [key, contact] : listed_wall_contacts(contacts, state.id)) labelled.insert(key);
+  ASSERT_EQ(labelled, expected_pairs(skin));
+  ASSERT_GT(labelled.size(), 40u);
+
+  // Move everything down and towards the side wall by 0.3 skin (more
+  // particles come near both), then force a rebuild with one particle moved far.
+  shift(state.position, -0.3 * skin, -0.3 * skin, -0.6 * skin);
   ASSERT_TRUE(search.needs_rebuild(state));
   search.rebuild(state);
   contacts.update(state, walls, skin, search.permutation());
-  auto ids = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state.id);
-  auto near = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), contacts.particles());
-  auto carried = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), contacts.history());
-  int kept = 0, fresh = 0;
-  for (int q = 0; q < contacts.count(); ++q) {
-    const int who = ids(near(q));
-    if (labelled.count(who)) {
+  const auto listed = listed_wall_contacts(contacts, state.id);
+  std::set<std::pair<int, int>> keys;
+  int kept = 0, fresh = 0, corner = 0;
+  std::map<int, int> walls_of;
+  for (const auto& [key, contact] : listed) {
+    keys.insert(key);
+    if (++walls_of[key.first] == 2) ++corner;
+    EXPECT_EQ(contact.wall(), key.second);
+    if (labelled.count(key)) {
       ++kept;
-      EXPECT_EQ(carried(q, 0).spring[0], static_cast<float>(who));
-      EXPECT_EQ(carried(q, 0).touching, 1u);
+      EXPECT_EQ(contact.spring[0], static_cast<float>(key.first));
+      EXPECT_EQ(contact.spring[1], static_cast<float>(key.second));
+      EXPECT_TRUE(contact.touching());
     } else {
       ++fresh;
-      EXPECT_EQ(carried(q, 0).spring[0], 0.0f);
-      EXPECT_EQ(carried(q, 0).touching, 0u);
+      EXPECT_EQ(contact.spring[0], 0.0f);
+      EXPECT_EQ(contact.spring[1], 0.0f);
+      EXPECT_FALSE(contact.touching());
     }
   }
-  EXPECT_EQ(kept, static_cast<int>(labelled.size())) << "every particle near the floor before is nearer now";
-  EXPECT_GT(fresh, 0) << "the test must include particles that came near the floor";
+  EXPECT_EQ(keys, expected_pairs(skin)) << "exactly the pairs within the skin are listed";
+  EXPECT_EQ(kept, static_cast<int>(labelled.size())) << "every pair near its wall before is nearer now";
+  EXPECT_GT(fresh, 0) << "the test must include pairs that came near a wall";
+  EXPECT_GT(corner, 0) << "the test must include particles near both walls";
 }
 
 }  // namespace
