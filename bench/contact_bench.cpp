@@ -38,10 +38,9 @@ Bed fcc_bed(std::int64_t n, Real spacing)
           p.position.push_back({(i + b[0]) * a + radius, (j + b[1]) * a + radius, (k + b[2]) * a + radius});
           p.velocity.push_back({0, 0, 0});
           p.radius.push_back(radius);
-          p.density.push_back(3900);
           p.material.push_back(0);
-          p.stiffness_factor.push_back(2e5);
         }
+  p.solids = {SolidMaterial{3900, 0, 2e5}};
   const Real lower[3] = {0, 0, 0}, upper[3] = {cells * a + 2 * radius, cells * a + 2 * radius, cells * a + 2 * radius};
   return {coupling::upload_particles(p), make_cell_grid(lower, upper, 2.3 * radius * 1.3, p.radius.size())};
 }

@@ -47,10 +47,9 @@ void MeshContactForces(benchmark::State& state)
           p.position.push_back(site);
           p.velocity.push_back({0, 0, 0});
           p.radius.push_back(radius * 1.01);
-          p.density.push_back(3900);
           p.material.push_back(0);
-          p.stiffness_factor.push_back(2e5);
         }
+  p.solids = {SolidMaterial{3900, 0, 2e5}};
   const ParticleState beads = coupling::upload_particles(p);
 
   std::vector<coupling::MeshPartInput> inputs;

@@ -17,9 +17,9 @@ millsim::ParticleState lattice_state(std::int64_t n)
     p.position.push_back({0.003 * (i % 100), 0.003 * ((i / 100) % 100), 0.003 * (i / 10000)});
     p.velocity.push_back({0.1, 0.0, -0.2});
     p.radius.push_back(1.25e-3);
-    p.density.push_back(3900);
     p.material.push_back(0);
   }
+  p.solids = {millsim::SolidMaterial{3900, 0, 0}};
   return millsim::coupling::upload_particles(p);
 }
 

@@ -16,9 +16,8 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
   const auto w = state.angular_velocity;
   const auto force = state.force;
   const auto torque = state.torque;
-  const auto mass = state.mass;
-  const auto stiffness = state.stiffness_factor;
   const auto material = state.material;
+  const auto solids = state.solids;
   const auto offsets = list.offsets;
   const auto slots = list.slots;
   const auto cell_start = list.cell_start;
@@ -43,7 +42,10 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
           colouring.unit(colour, q, first_cell, last_cell);
           for (int i = cell_start(first_cell); i < cell_start(last_cell); ++i) {
             const Vec3 x_i = row(x, i), v_i = row(v, i), w_i = row(w, i);
-            const Real r_i = x(i, 3), m_i = mass(i), s_i = stiffness(i);
+            const Real r_i = x(i, 3);
+            const int material_i = material(i);
+            const SolidMaterial solid_i = solids(material_i);
+            const Real m_i = solid_i.mass(r_i), s_i = solid_i.stiffness_factor(r_i);
             Vec3 f{0, 0, 0}, t{0, 0, 0};
             const int slot_end = offsets(i + 1);
             for (int s = offsets(i); s < slot_end; ++s) {
@@ -67,7 +69,9 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
               const Real overlap = reach - distance;
               // m* = m_i m_j/(m_i + m_j) and k_n = s_i s_j/(s_i + s_j) (series
               // springs) with one division between them.
-              const Real m_j = mass(j), s_j = stiffness(j);
+              const int material_j = material(j);
+              const SolidMaterial& solid_j = solids(material_j);
+              const Real m_j = solid_j.mass(r_j), s_j = solid_j.stiffness_factor(r_j);
               const Real m_sum = m_i + m_j, s_sum = s_i + s_j;
               const Real inverse = 1 / (m_sum * s_sum);
               ContactGeometry g;
@@ -81,7 +85,7 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
               const Real k_n = s_i * s_j * m_sum * inverse;
               Vec3 xi{slot.spring[0], slot.spring[1], slot.spring[2]};
               const ContactResult r =
-                  linear_contact(law_parameters(pairs(material(i), material(j)), k_n), g, v_i, w_i, row(v, j), row(w, j), dt, xi);
+                  linear_contact(law_parameters(pairs(material_i, material_j), k_n), g, v_i, w_i, row(v, j), row(w, j), dt, xi);
               slot.spring[0] = static_cast<float>(xi.x);
               slot.spring[1] = static_cast<float>(xi.y);
               slot.spring[2] = static_cast<float>(xi.z);
@@ -237,9 +241,8 @@ ContactSummary wall_contact_forces(const ParticleState& state, WallContacts& con
   const auto w = state.angular_velocity;
   const auto force = state.force;
   const auto torque = state.torque;
-  const auto mass = state.mass;
-  const auto stiffness = state.stiffness_factor;
   const auto material = state.material;
+  const auto solids = state.solids;
   const auto offsets = contacts.offsets();
   const auto wall_contacts = contacts.contacts();
 
@@ -250,6 +253,9 @@ ContactSummary wall_contact_forces(const ParticleState& state, WallContacts& con
         const int i = candidates(q);
         const Vec3 x_i = row(x, i), v_i = row(v, i), w_i = row(w, i);
         const Real r_i = x(i, 3);
+        const int material_i = material(i);
+        const SolidMaterial solid_i = solids(material_i);
+        const Real m_i = solid_i.mass(r_i), s_i = solid_i.stiffness_factor(r_i);
         Vec3 f{0, 0, 0}, t{0, 0, 0};
         for (int e = offsets(q); e < offsets(q + 1); ++e) {
           WallContact& h = wall_contacts(e);
@@ -267,16 +273,16 @@ ContactSummary wall_contact_forces(const ParticleState& state, WallContacts& con
           ContactGeometry g;
           g.normal = n;
           g.overlap = overlap;
-          g.effective_mass = mass(i);
+          g.effective_mass = m_i;
           g.radius_i = r_i;
           g.radius_j = 0;
-          g.inertia_i = sphere_inertia(mass(i), r_i);
+          g.inertia_i = sphere_inertia(m_i, r_i);
           g.inertia_j = 0;
           const Real s_w = wall.stiffness_per_radius * r_i + wall.stiffness_constant;
-          const Real k_n = stiffness(i) * s_w / (stiffness(i) + s_w);
+          const Real k_n = s_i * s_w / (s_i + s_w);
           Vec3 xi{h.spring[0], h.spring[1], h.spring[2]};
           const ContactResult r =
-              linear_contact(law_parameters(pairs(material(i), wall.material), k_n), g, v_i, w_i, Vec3{0, 0, 0}, Vec3{0, 0, 0}, dt, xi);
+              linear_contact(law_parameters(pairs(material_i, wall.material), k_n), g, v_i, w_i, Vec3{0, 0, 0}, Vec3{0, 0, 0}, dt, xi);
           h = WallContact{{static_cast<float>(xi.x), static_cast<float>(xi.y), static_cast<float>(xi.z)}, h.link | 1u};
           f = f + r.force;
           t = t + r.torque_i;

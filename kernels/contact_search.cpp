@@ -250,8 +250,6 @@ int ContactSearch::rebuild(ParticleState& state)
   permute(state.position, scratch_, permutation);
   permute(state.velocity, scratch_, permutation);
   permute(state.angular_velocity, scratch_, permutation);
-  permute(state.mass, scratch_, permutation);
-  permute(state.stiffness_factor, scratch_, permutation);
   permute(state.material, scratch_, permutation);
   permute(state.id, scratch_, permutation);
 

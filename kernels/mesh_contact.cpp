@@ -108,9 +108,8 @@ MeshContactSummary mesh_contact_forces(const ParticleState& state, MeshWalls& wa
   const auto w = state.angular_velocity;
   const auto force = state.force;
   const auto torque = state.torque;
-  const auto mass = state.mass;
-  const auto stiffness = state.stiffness_factor;
   const auto material = state.material;
+  const auto solids = state.solids;
   const auto parts = walls.parts;
   const auto corners = walls.corners;
   const auto topology = walls.topology;
@@ -224,7 +223,8 @@ MeshContactSummary mesh_contact_forces(const ParticleState& state, MeshWalls& wa
         }
         int kept = 0;
         const Vec3 v_i = row(v, i), w_i = row(w, i);
-        const Real m_i = mass(i), s_i = stiffness(i);
+        const SolidMaterial solid_i = solids(material(i));
+        const Real m_i = solid_i.mass(r_i), s_i = solid_i.stiffness_factor(r_i);
         Vec3 f{0, 0, 0}, t{0, 0, 0};
         for (int c = 0; c < count; ++c) {
           if (!counted[c]) continue;

@@ -10,7 +10,8 @@ namespace {
 struct Kick {
   View<Real* [4]> position;  // for the radius in column 3
   View<Real* [3]> velocity, angular_velocity, force, torque;
-  View<Real*> mass;
+  View<int*> material;
+  View<SolidMaterial*> solids;
   Real tau;  // s
   Real g[3];
 
@@ -20,7 +21,8 @@ struct Kick {
         angular_velocity(state.angular_velocity),
         force(state.force),
         torque(state.torque),
-        mass(state.mass),
+        material(state.material),
+        solids(state.solids),
         tau(duration),
         g{gravity[0], gravity[1], gravity[2]}
   {
@@ -28,8 +30,9 @@ struct Kick {
 
   KOKKOS_INLINE_FUNCTION void operator()(const int i) const
   {
-    const Real inv_mass = Real(1) / mass(i);
-    const Real inv_inertia = Real(1) / sphere_inertia(mass(i), position(i, 3));
+    const Real r = position(i, 3), m = solids(material(i)).mass(r);
+    const Real inv_mass = Real(1) / m;
+    const Real inv_inertia = Real(1) / sphere_inertia(m, r);
     for (int d = 0; d < 3; ++d) {
       velocity(i, d) += tau * (force(i, d) * inv_mass + g[d]);
       angular_velocity(i, d) += tau * torque(i, d) * inv_inertia;

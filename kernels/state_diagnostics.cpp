@@ -49,7 +49,7 @@ ParticleTotals particle_totals(const ParticleState& state, const Vector3& gravit
   const auto position = state.position;
   const auto velocity = state.velocity;
   const auto angular_velocity = state.angular_velocity;
-  const auto mass = state.mass;
+  const ParticleMass mass(state);
   TotalsSum sum;
   Kokkos::parallel_reduce(
       "millsim::particle_totals", range(state.size()),
@@ -81,7 +81,7 @@ Real half_step_power_correction(const ParticleState& state, const Vector3& gravi
 {
   const auto f = state.force;
   const auto t = state.torque;
-  const auto m = state.mass;
+  const ParticleMass m(state);
   const auto x = state.position;
   const Real gx = gravity[0], gy = gravity[1], gz = gravity[2];
   Real sum = 0;
@@ -89,8 +89,9 @@ Real half_step_power_correction(const ParticleState& state, const Vector3& gravi
       "millsim::half_step_power_correction", range(state.size()),
       KOKKOS_LAMBDA(const int i, Real& acc) {
         const Real fx = f(i, 0), fy = f(i, 1), fz = f(i, 2);
-        acc += (fx * fx + fy * fy + fz * fz) / m(i) + fx * gx + fy * gy + fz * gz +
-               (t(i, 0) * t(i, 0) + t(i, 1) * t(i, 1) + t(i, 2) * t(i, 2)) / sphere_inertia(m(i), x(i, 3));
+        const Real m_i = m(i);
+        acc += (fx * fx + fy * fy + fz * fz) / m_i + fx * gx + fy * gy + fz * gz +
+               (t(i, 0) * t(i, 0) + t(i, 1) * t(i, 1) + t(i, 2) * t(i, 2)) / sphere_inertia(m_i, x(i, 3));
       },
       sum);
   return sum;

@@ -19,11 +19,12 @@ void gather_rows(const View<const Real**>& field, int first_column, const View<c
       });
 }
 
-void gather_rows(const View<const Real*>& field, const View<const int*>& row, std::size_t first, std::size_t count, const View<Real**>& out)
+void gather_masses(const ParticleState& state, const View<const int*>& row, std::size_t first, std::size_t count, const View<Real**>& out)
 {
+  const ParticleMass mass(state);
   const int offset = static_cast<int>(first);
   Kokkos::parallel_for(
-      "millsim::gather_rows", range(count), KOKKOS_LAMBDA(const int k) { out(k, 0) = field(row(offset + k)); });
+      "millsim::gather_masses", range(count), KOKKOS_LAMBDA(const int k) { out(k, 0) = mass(row(offset + k)); });
 }
 
 void gather_rows(const View<const int*>& field, const View<const int*>& row, std::size_t first, std::size_t count, const View<int*>& out)

@@ -3,7 +3,7 @@
 // writing a frame needs (the state is reordered by cell, the output is by
 // id), without a full-size copy of any field on the host or the device.
 
-#include "types.hpp"
+#include "particle_state.hpp"
 
 #include <cstddef>
 
@@ -17,8 +17,9 @@ void rows_by_id(const View<const int*>& id, const View<int*>& row);
 // out(k, c) = field(row(first + k), first_column + c) for c < out.extent(1).
 void gather_rows(const View<const Real**>& field, int first_column, const View<const int*>& row, std::size_t first, std::size_t count,
                  const View<Real**>& out);
-// out(k, 0) = field(row(first + k)).
-void gather_rows(const View<const Real*>& field, const View<const int*>& row, std::size_t first, std::size_t count, const View<Real**>& out);
+// out(k, 0) = the mass of the particle in row(first + k) (formed from its
+// material and radius: SolidMaterial::mass).
+void gather_masses(const ParticleState& state, const View<const int*>& row, std::size_t first, std::size_t count, const View<Real**>& out);
 // out(k) = field(row(first + k)).
 void gather_rows(const View<const int*>& field, const View<const int*>& row, std::size_t first, std::size_t count, const View<int*>& out);
 

@@ -45,6 +45,16 @@ WallStiffness wall_stiffness(const scene::Scene& scene, int material)
   return {scene.stiffness_factor(material, 1.0), 0};
 }
 
+std::vector<SolidMaterial> solid_materials(const scene::Scene& scene)
+{
+  std::vector<SolidMaterial> solids;
+  for (std::size_t k = 0; k < scene.materials.size(); ++k) {
+    const WallStiffness s = wall_stiffness(scene, static_cast<int>(k));
+    solids.push_back(SolidMaterial{scene.materials[k].density, s.per_radius, s.constant});
+  }
+  return solids;
+}
+
 View<AnalyticWall*> upload_walls(const scene::Scene& scene)
 {
   std::vector<AnalyticWall> walls;

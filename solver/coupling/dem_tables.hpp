@@ -19,6 +19,11 @@ struct WallStiffness {
 };
 WallStiffness wall_stiffness(const scene::Scene& scene, int material);
 
+// Per scene material, what a sphere's mass and stiffness factor follow from:
+// its density, and the same stiffness law as a wall of that material
+// (Scene::stiffness_factor).
+std::vector<SolidMaterial> solid_materials(const scene::Scene& scene);
+
 // The scene's plane and cylinder walls, plus the six faces of the domain when
 // domain.wall_material is set.
 View<AnalyticWall*> upload_walls(const scene::Scene& scene);

@@ -10,19 +10,19 @@
 
 namespace millsim::coupling {
 
-// Host description of the initial particles (one entry per particle).
+// Host description of the initial particles (one entry per particle, and
+// what mass and stiffness follow from for each material index).
 struct InitialParticles {
   std::vector<std::array<double, 3>> position;  // m
   std::vector<std::array<double, 3>> velocity;  // m/s
   std::vector<std::array<double, 3>> angular_velocity;  // rad/s (empty: at rest)
   std::vector<double> radius;                   // m
-  std::vector<double> density;                  // kg/m³
-  std::vector<int> material;
-  std::vector<double> stiffness_factor;         // N/m (empty: 0, no contacts modelled)
+  std::vector<int> material;                    // index into solids
+  std::vector<SolidMaterial> solids;            // [material]: density and stiffness law
 };
 
-// Allocates the device state and fills it: mass m = ρ·4/3·π·r³ and the
-// solid-sphere inertia I = 2/5·m·r²; ids 0..n−1 in input order.
+// Allocates the device state and fills it; ids 0..n−1 in input order.
+// Throws std::invalid_argument for a material index without a solid.
 ParticleState upload_particles(const InitialParticles& initial);
 
 // The particle fields that the results carry, in id order (the device order

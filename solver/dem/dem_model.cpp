@@ -34,7 +34,6 @@ DemModel::DemModel(const scene::Scene& scene, ParticleState& state, const MeshPa
       pairs_(coupling::upload_material_pairs(scene)),
       walls_device_(coupling::upload_walls(scene)),
       max_overlap_ratio_(scene.contact.max_overlap_ratio),
-      stiffness_with_radius_(!scene.contact.normal_stiffness),
       largest_radius_(0.5 * scene.particles->largest_diameter() * scene.particles->initial_size_ratio),
       domain_(*scene.domain)
 {
@@ -107,7 +106,7 @@ void DemModel::check_overlaps(const ParticleState& state, long long step, double
 
 void DemModel::grow(ParticleState& state, Real factor)
 {
-  scale_particle_size(state, factor, stiffness_with_radius_);
+  scale_particle_size(state, factor);
   growth_since_rebuild_ += (factor - 1) * largest_radius_;
   largest_radius_ *= factor;
 }

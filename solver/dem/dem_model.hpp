@@ -72,7 +72,6 @@ private:
   std::vector<double> angular_velocity_;  // rad/s, of each part at the last evaluation
   CollisionSpectrum spectrum_;
   Real max_overlap_ratio_;
-  bool stiffness_with_radius_;
   Real largest_radius_;            // m, now
   Real growth_since_rebuild_ = 0;  // m, of the largest radius
   scene::Box domain_;

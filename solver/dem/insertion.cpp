@@ -1,5 +1,6 @@
 #include "insertion.hpp"
 
+#include "solver/coupling/dem_tables.hpp"
 #include "solver/errors.hpp"
 
 #include <cmath>
@@ -175,6 +176,7 @@ Insertion insert_particles(const scene::Scene& s, const MeshClearance* meshes)
 
   Insertion result;
   auto& p = result.particles;
+  p.solids = coupling::solid_materials(s);
   for (std::size_t i = 0; i < diameters.size(); ++i) {
     const double r = 0.5 * diameters[i] * shrink;
     p.position.push_back(sites[i]);
@@ -183,9 +185,7 @@ Insertion insert_particles(const scene::Scene& s, const MeshClearance* meshes)
       for (double& c : v) c += block.velocity_spread * (2 * random.uniform() - 1);
     p.velocity.push_back(v);
     p.radius.push_back(r);
-    p.density.push_back(density);
     p.material.push_back(block.material);
-    p.stiffness_factor.push_back(s.stiffness_factor(block.material, r));
     result.report.mass += sphere_mass(diameters[i]);
     result.report.solid_volume += M_PI / 6 * diameters[i] * diameters[i] * diameters[i];
   }

@@ -1,5 +1,6 @@
 #include "saved_bed.hpp"
 
+#include "solver/coupling/dem_tables.hpp"
 #include "solver/errors.hpp"
 #include "solver/io/hdf5_file.hpp"
 
@@ -41,6 +42,7 @@ Insertion load_saved_bed(const scene::Scene& s)
 
   Insertion result;
   auto& p = result.particles;
+  p.solids = coupling::solid_materials(s);
   std::vector<double> position, velocity, spin, radius, material, id;
   try {
     const io::Hdf5Handle file = io::open_hdf5_file((run / "results.h5").string());
@@ -105,9 +107,7 @@ Insertion load_saved_bed(const scene::Scene& s)
     p.velocity.push_back({velocity[3 * k], velocity[3 * k + 1], velocity[3 * k + 2]});
     p.angular_velocity.push_back({spin[3 * k], spin[3 * k + 1], spin[3 * k + 2]});
     p.radius.push_back(r);
-    p.density.push_back(density);
     p.material.push_back(m);
-    p.stiffness_factor.push_back(s.stiffness_factor(m, r));
     const double volume = 4.0 / 3.0 * M_PI * r * r * r;
     result.report.mass += density * volume;
     result.report.solid_volume += volume;

@@ -43,9 +43,9 @@ coupling::InitialParticles random_particles(int n, unsigned seed)
     p.position.push_back({u(random), u(random), u(random)});
     p.velocity.push_back({0, 0, 0});
     p.radius.push_back(r(random));
-    p.density.push_back(1000);
     p.material.push_back(0);
   }
+  p.solids = {SolidMaterial{1000, 0, 0}};
   return p;
 }
 

@@ -21,9 +21,9 @@ coupling::InitialParticles spread_of_particles(int n)
     p.position.push_back({0.01 * i, -0.02 * i, 0.5});
     p.velocity.push_back({0.3 - 0.01 * i, 0.2, 1.5 + 0.05 * i});
     p.radius.push_back(1e-3 * (1 + i % 3));
-    p.density.push_back(3900);
     p.material.push_back(0);
   }
+  p.solids = {SolidMaterial{3900, 0, 0}};
   return p;
 }
 
@@ -77,7 +77,6 @@ TEST(MotionIntegration, ConstantForceAndTorqueMatchClosedForm)
 {
   const auto initial = spread_of_particles(5);
   ParticleState state = coupling::upload_particles(initial);
-  auto mass = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state.mass);
   const Vector3 no_gravity{0, 0, 0};
   const Vector3 force{1e-3, 0, -2e-3};  // N
   const Vector3 torque{0, 1e-9, 3e-9};  // N·m
@@ -96,7 +95,8 @@ TEST(MotionIntegration, ConstantForceAndTorqueMatchClosedForm)
     // Inertia of a solid sphere, 2/5·m·r², independent of the code's formula.
     const double r = initial.radius[i];
     const double m = 3900 * 4.0 / 3.0 * M_PI * r * r * r;
-    EXPECT_NEAR(mass(i), m, 1e-15 * m);
+    // The mass the kernels form from density and radius (a few roundings).
+    EXPECT_NEAR(initial.solids[0].mass(r), m, 1e-15 * m);
     for (int d = 0; d < 3; ++d) {
       const double x_exact = initial.position[i][d] + initial.velocity[i][d] * t + 0.5 * force[d] / m * t * t;
       EXPECT_NEAR(x(i, d), x_exact, round_off_bound(steps, std::abs(x_exact)));

@@ -1,6 +1,6 @@
 // Growth of the spheres against the solid-sphere closed forms: after scaling
-// the radius, m = ρ·(4/3)π·r³ and I = (2/5)·m·r², and a stiffness factor
-// proportional to the radius follows it while a given stiffness stays.
+// the radius, m = ρ·(4/3)π·r³, and a stiffness factor proportional to the
+// radius follows it while a given stiffness stays.
 
 #include "kernels/particle_growth.hpp"
 #include "solver/coupling/particle_transfer.hpp"
@@ -12,6 +12,21 @@
 namespace millsim {
 namespace {
 
+// Each particle's mass and stiffness factor as the kernels form them (a free
+// function: a device lambda may not sit in a test body).
+View<Real* [2]> mass_and_stiffness(const ParticleState& state)
+{
+  const ParticleMass mass_of(state);
+  const ParticleStiffness stiffness_of(state);
+  View<Real* [2]> formed("test::mass_and_stiffness", state.size());
+  Kokkos::parallel_for(
+      "test::mass_and_stiffness", range(state.size()), KOKKOS_LAMBDA(const int i) {
+        formed(i, 0) = mass_of(i);
+        formed(i, 1) = stiffness_of(i);
+      });
+  return formed;
+}
+
 TEST(ParticleGrowth, SizeDependentFieldsFollowTheRadius)
 {
   for (const bool with_radius : {true, false}) {
@@ -19,21 +34,20 @@ TEST(ParticleGrowth, SizeDependentFieldsFollowTheRadius)
     p.position = {{0, 0, 0}, {1, 0, 0}};
     p.velocity = {{0, 0, 0}, {0, 0, 0}};
     p.radius = {1e-3, 1.5e-3};
-    p.density = {3900, 2500};
-    p.material = {0, 0};
-    p.stiffness_factor = {with_radius ? 5e7 * 1e-3 : 2e4, with_radius ? 5e7 * 1.5e-3 : 2e4};
+    p.material = {0, 1};
+    const double density[2] = {3900, 2500};
+    for (const double rho : density) p.solids.push_back(with_radius ? SolidMaterial{rho, 5e7, 0} : SolidMaterial{rho, 0, 2e4});
     const ParticleState state = coupling::upload_particles(p);
-    scale_particle_size(state, 1.05, with_radius);
-    scale_particle_size(state, 1.02, with_radius);
+    scale_particle_size(state, 1.05);
+    scale_particle_size(state, 1.02);
     auto x = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state.position);
-    auto m = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state.mass);
-    auto s = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state.stiffness_factor);
+    auto f = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), mass_and_stiffness(state));
     for (int i = 0; i < 2; ++i) {
-      const double r = p.radius[i] * 1.05 * 1.02, mass = p.density[i] * 4.0 / 3.0 * M_PI * r * r * r;
+      const double r = p.radius[i] * 1.05 * 1.02, mass = density[i] * 4.0 / 3.0 * M_PI * r * r * r;
       // Products of a few factors: round-off only.
       EXPECT_NEAR(x(i, 3), r, 1e-15 * r);
-      EXPECT_NEAR(m(i), mass, 1e-14 * mass);
-      EXPECT_NEAR(s(i), with_radius ? 5e7 * r : 2e4, 1e-14 * s(i));
+      EXPECT_NEAR(f(i, 0), mass, 1e-14 * mass);
+      EXPECT_NEAR(f(i, 1), with_radius ? 5e7 * r : 2e4, 1e-14 * f(i, 1));
       EXPECT_EQ(x(i, 0), p.position[i][0]);  // centres stay
     }
   }

@@ -17,8 +17,8 @@ coupling::InitialParticles two_particles()
   p.position = {{0, 0, 1}, {1, 2, -0.5}};
   p.velocity = {{3, 0, -4}, {0, 1, 0}};
   p.radius = {0.01, 0.02};
-  p.density = {1000, 2000};
-  p.material = {0, 0};
+  p.material = {0, 1};
+  p.solids = {SolidMaterial{1000, 0, 0}, SolidMaterial{2000, 0, 0}};
   return p;
 }
 
@@ -52,7 +52,6 @@ TEST(StateDiagnostics, FindsTheLowestIndexWithANonFiniteValue)
     p.position.push_back({0, 0, 0});
     p.velocity.push_back({0, 0, 0});
     p.radius.push_back(0.01);
-    p.density.push_back(1000);
     p.material.push_back(0);
   }
   p.velocity[40][1] = std::numeric_limits<double>::quiet_NaN();

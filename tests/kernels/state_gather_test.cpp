@@ -19,7 +19,8 @@ namespace {
 ParticleState reversed_rows(const ParticleState& state)
 {
   const std::size_t n = state.size();
-  ParticleState reversed(n);
+  ParticleState reversed(n, state.solids.extent(0));
+  Kokkos::deep_copy(reversed.solids, state.solids);
   const auto x = state.position, x_r = reversed.position;
   const auto v = state.velocity, v_r = reversed.velocity;
   const auto id = state.id, id_r = reversed.id, m = state.material, m_r = reversed.material;
@@ -43,9 +44,9 @@ TEST(StateGather, SnapshotFieldsComeOutInIdOrderBlockByBlock)
     p.position.push_back({s, 2 * s, -s});
     p.velocity.push_back({0.5 * s, 0, 1});
     p.radius.push_back(1e-3 * (1 + static_cast<double>(i % 7)));
-    p.density.push_back(3900);
     p.material.push_back(static_cast<int>(i % 3));
   }
+  p.solids = {SolidMaterial{3900, 0, 0}, SolidMaterial{2500, 0, 0}, SolidMaterial{7800, 0, 0}};
   const ParticleState state = coupling::upload_particles(p);
   const ParticleState reversed = reversed_rows(state);
   const io::PointSet points = coupling::particle_snapshot(reversed);
@@ -72,6 +73,11 @@ TEST(StateGather, SnapshotFieldsComeOutInIdOrderBlockByBlock)
         if (field.name == "radius") wrong += block.values[k] != p.radius[i];
         if (field.name == "id") wrong += block.integers[k] != static_cast<int>(i);
         if (field.name == "material") wrong += block.integers[k] != p.material[i];
+        if (field.name == "mass") {
+          // ρ·4/3·π·r³ of the particle's material: a few roundings apart.
+          const double r = p.radius[i], m = p.solids[static_cast<std::size_t>(p.material[i])].density * 4.0 / 3.0 * M_PI * r * r * r;
+          wrong += std::abs(block.values[k] - m) > 1e-15 * m;
+        }
       }
     }
   }

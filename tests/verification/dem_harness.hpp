@@ -110,7 +110,7 @@ public:
 private:
   static ParticleState upload(coupling::InitialParticles p, double stiffness)
   {
-    p.stiffness_factor.assign(p.radius.size(), 2 * stiffness);  // series of two equal springs: k
+    for (SolidMaterial& solid : p.solids) solid = SolidMaterial{solid.density, 0, 2 * stiffness};  // series of two equal springs: k
     return coupling::upload_particles(p);
   }
   static Real max_radius(const coupling::InitialParticles& p)
@@ -164,9 +164,9 @@ inline coupling::InitialParticles spheres(const std::vector<Vec3>& x, const std:
     p.position.push_back({x[i].x, x[i].y, x[i].z});
     p.velocity.push_back({v[i].x, v[i].y, v[i].z});
     p.radius.push_back(radius);
-    p.density.push_back(density);
     p.material.push_back(0);
   }
+  p.solids = {SolidMaterial{density, 0, 0}};  // the stiffness comes from the harness
   return p;
 }
 
