@@ -62,22 +62,14 @@ struct ParticleState {
 // per contact partner.
 KOKKOS_INLINE_FUNCTION Real sphere_inertia(Real mass, Real radius) { return Real(0.4) * mass * radius * radius; }
 
-// Particle i's mass (kg) or stiffness factor (N/m) as mass(i), stiffness(i)
-// in a kernel: formed from its material and radius.
+// Particle i's mass (kg) as mass(i) in a kernel: formed from its material
+// and radius.
 struct ParticleMass {
   View<Real* [4]> position;
   View<int*> material;
   View<SolidMaterial*> solids;
   explicit ParticleMass(const ParticleState& s) : position(s.position), material(s.material), solids(s.solids) {}
   KOKKOS_INLINE_FUNCTION Real operator()(int i) const { return solids(material(i)).mass(position(i, 3)); }
-};
-
-struct ParticleStiffness {
-  View<Real* [4]> position;
-  View<int*> material;
-  View<SolidMaterial*> solids;
-  explicit ParticleStiffness(const ParticleState& s) : position(s.position), material(s.material), solids(s.solids) {}
-  KOKKOS_INLINE_FUNCTION Real operator()(int i) const { return solids(material(i)).stiffness_factor(position(i, 3)); }
 };
 
 }  // namespace millsim

@@ -17,12 +17,14 @@ namespace {
 View<Real* [2]> mass_and_stiffness(const ParticleState& state)
 {
   const ParticleMass mass_of(state);
-  const ParticleStiffness stiffness_of(state);
+  const auto x = state.position;
+  const auto material = state.material;
+  const auto solids = state.solids;
   View<Real* [2]> formed("test::mass_and_stiffness", state.size());
   Kokkos::parallel_for(
       "test::mass_and_stiffness", range(state.size()), KOKKOS_LAMBDA(const int i) {
         formed(i, 0) = mass_of(i);
-        formed(i, 1) = stiffness_of(i);
+        formed(i, 1) = solids(material(i)).stiffness_factor(x(i, 3));
       });
   return formed;
 }
