@@ -54,12 +54,16 @@ void MeshContactForces(benchmark::State& state)
 
   std::vector<coupling::MeshPartInput> inputs;
   for (const auto& part : parts) inputs.push_back({&part.mesh, 0, 0, 2e5, {0, 0, 0}, {0, 0, 1}, &part != &parts.front()});  // the casing stands
-  MeshWalls walls = coupling::upload_mesh_walls(inputs, radius * 1.01, 1e-13);
+  MeshWalls walls = coupling::upload_mesh_walls(inputs, radius * 1.01, 0.3 * radius * 1.01, 1e-13);  // the default skin_ratio
   coupling::HostParts host;
   std::vector<double> angle(parts.size(), 0.3), omega(parts.size(), 31.4);
   angle[0] = omega[0] = 0;  // the casing stands
   coupling::set_part_motion(walls, host, angle, omega);
-  MeshContacts contacts(beads.size());
+  MeshContacts contacts;
+  View<int*> unsorted("bench::identity", beads.size());  // no rebuild: every particle keeps its index
+  Kokkos::parallel_for(
+      "bench::identity", range(beads.size()), KOKKOS_LAMBDA(const int i) { unsorted(i) = i; });
+  contacts.update(beads, walls, unsorted);
   MaterialPairTable pairs("bench::pairs", 1, 1);
   auto host_pairs = Kokkos::create_mirror_view(pairs);
   host_pairs(0, 0) = {0.5, 2.0 / 7.0, 0.0, 0.5, 0.01};

@@ -83,21 +83,58 @@ struct reduction_identity<millsim::MeshSums> {
 
 namespace millsim {
 
-MeshContacts::MeshContacts(std::size_t particle_count) : history_("millsim::mesh_history", particle_count)
+void MeshContacts::update(const ParticleState& state, const MeshWalls& walls, const View<int*>& permutation)
 {
-  Kokkos::deep_copy(history_, MeshContact{{0, 0, 0}, -1});
-}
+  std::swap(particles_, previous_particles_);
+  std::swap(history_, previous_history_);
+  previous_count_ = count_;
 
-void MeshContacts::reorder(const View<int*>& permutation)
-{
-  View<MeshContact* [mesh_contacts_per_particle]> reordered(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millsim::mesh_history"),
-                                                            history_.extent(0));
-  const auto before = history_;
-  Kokkos::parallel_for(
-      "millsim::reorder_mesh_history", range(reordered.extent(0)), KOKKOS_LAMBDA(const int i) {
-        for (int k = 0; k < mesh_contacts_per_particle; ++k) reordered(i, k) = before(permutation(i), k);
+  // The particles in the footprint, in index order: counted, then listed (in
+  // arrays sized by the count, with 20% headroom so that a bed settling
+  // against the walls does not reallocate at every rebuild).
+  const auto x = state.position;
+  const RevolvedFootprint footprint = walls.footprint;
+  const int n = static_cast<int>(state.size());
+  Kokkos::parallel_reduce(
+      "millsim::count_particles_near_meshes", range(n),
+      KOKKOS_LAMBDA(const int i, int& sum) { sum += footprint.parts_near(row(x, i)) != 0 ? 1 : 0; }, count_);
+  if (particles_.extent(0) < static_cast<std::size_t>(count_)) {
+    const std::size_t capacity = static_cast<std::size_t>(count_ * 1.2) + 16;
+    particles_ = View<int*>();
+    history_ = View<MeshContact* [mesh_contacts_per_particle]>();
+    particles_ = View<int*>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millsim::mesh_candidates"), capacity);
+    history_ = View<MeshContact* [mesh_contacts_per_particle]>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millsim::mesh_history"),
+                                                               capacity);
+  }
+  const auto particles = particles_;
+  Kokkos::parallel_scan(
+      "millsim::particles_near_meshes", range(n), KOKKOS_LAMBDA(const int i, int& next, const bool final) {
+        if (footprint.parts_near(row(x, i)) != 0) {
+          if (final) particles(next) = i;
+          ++next;
+        }
       });
-  history_ = reordered;
+
+  // Each listed particle takes its histories from its old slot if it had one:
+  // the old list is in increasing (old) index order, so a binary search finds it.
+  const auto before = previous_particles_;
+  const int before_count = previous_count_;
+  const auto history = history_;
+  const auto history_before = previous_history_;
+  Kokkos::parallel_for(
+      "millsim::carry_mesh_history", range(count_), KOKKOS_LAMBDA(const int q) {
+        const int old_index = permutation(particles(q));
+        int lo = 0, hi = before_count;  // first slot with before(lo) >= old_index
+        while (lo < hi) {
+          const int mid = lo + (hi - lo) / 2;
+          if (before(mid) < old_index)
+            lo = mid + 1;
+          else
+            hi = mid;
+        }
+        const bool had_one = lo < before_count && before(lo) == old_index;
+        for (int k = 0; k < mesh_contacts_per_particle; ++k) history(q, k) = had_one ? history_before(lo, k) : MeshContact{{0, 0, 0}, -1};
+      });
 }
 
 MeshContactSummary mesh_contact_forces(const ParticleState& state, MeshWalls& walls, MeshContacts& contacts,
@@ -119,6 +156,7 @@ MeshContactSummary mesh_contact_forces(const ParticleState& state, MeshWalls& wa
   const RevolvedFootprint footprint = walls.footprint;
   const auto wear = walls.wear_depth;
   const auto history = contacts.history();
+  const auto candidates = contacts.particles();
   const int part_count = walls.part_count();
   const int triangles = walls.triangle_count();
   const int edges = walls.edge_count;
@@ -126,8 +164,9 @@ MeshContactSummary mesh_contact_forces(const ParticleState& state, MeshWalls& wa
 
   MeshSums sums;
   Kokkos::parallel_reduce(
-      "millsim::mesh_contact_forces", range(state.size()),
-      KOKKOS_LAMBDA(const int i, MeshSums& acc) {
+      "millsim::mesh_contact_forces", range(contacts.count()),
+      KOKKOS_LAMBDA(const int q, MeshSums& acc) {
+        const int i = candidates(q);
         const Vec3 x_i = row(x, i);
         const Real r_i = x(i, 3);
 
@@ -174,8 +213,8 @@ MeshContactSummary mesh_contact_forces(const ParticleState& state, MeshWalls& wa
         if (count == 0) {
           // Slots fill from the first, so a free first slot means no history
           // to clear (most particles, most steps: no store).
-          if (history(i, 0).feature != -1)
-            for (int k = 0; k < mesh_contacts_per_particle; ++k) history(i, k).feature = -1;
+          if (history(q, 0).feature != -1)
+            for (int k = 0; k < mesh_contacts_per_particle; ++k) history(q, k).feature = -1;
           return;
         }
 
@@ -218,7 +257,7 @@ MeshContactSummary mesh_contact_forces(const ParticleState& state, MeshWalls& wa
         // 3. The law for each counted contact, with the history kept by feature.
         MeshContact before[mesh_contacts_per_particle], after[mesh_contacts_per_particle];
         for (int k = 0; k < mesh_contacts_per_particle; ++k) {
-          before[k] = history(i, k);
+          before[k] = history(q, k);
           after[k] = MeshContact{{0, 0, 0}, -1};
         }
         int kept = 0;
@@ -270,7 +309,7 @@ MeshContactSummary mesh_contact_forces(const ParticleState& state, MeshWalls& wa
                                wear_coefficient * r.normal_force * norm(r.tangential_velocity) * dt / area(contact.triangle));
           acc.contacts.record_overlap(g.overlap, r_i, i, r.absorbed_power * dt);
         }
-        for (int k = 0; k < mesh_contacts_per_particle; ++k) history(i, k) = after[k];
+        for (int k = 0; k < mesh_contacts_per_particle; ++k) history(q, k) = after[k];
         add_to_row(force, i, f);
         add_to_row(torque, i, t);
       },

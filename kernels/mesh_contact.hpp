@@ -121,16 +121,28 @@ struct MeshContact {
 // step.
 constexpr int mesh_contacts_per_particle = 4;
 
+// The particles that may touch a mesh part until the next rebuild of the
+// contact search (those the footprint puts near a part), each with its
+// contact histories. Only these carry a history, so the memory goes with the
+// beads near the mill's walls and discs, not with all of them.
 class MeshContacts {
 public:
-  MeshContacts() = default;
-  explicit MeshContacts(std::size_t particle_count);
-  // After the contact search reordered the particles (new → old index).
-  void reorder(const View<int*>& permutation);
-  const View<MeshContact* [mesh_contacts_per_particle]>& history() const { return history_; }
+  // After a rebuild of the contact search (which reordered the particles by
+  // `permutation`, new → old index), or before the first step: lists the
+  // particles in the footprint of `walls` and carries the histories of those
+  // listed before. The footprint reaches the search's skin beyond the largest
+  // radius (upload_mesh_walls), and a particle moves less than half the skin
+  // before the next rebuild, so no other particle can touch a part in between.
+  void update(const ParticleState& state, const MeshWalls& walls, const View<int*>& permutation);
+
+  int count() const { return count_; }
+  const View<int*>& particles() const { return particles_; }  // [candidate] → particle index, increasing
+  const View<MeshContact* [mesh_contacts_per_particle]>& history() const { return history_; }  // [candidate]
 
 private:
-  View<MeshContact* [mesh_contacts_per_particle]> history_;
+  int count_ = 0, previous_count_ = 0;
+  View<int*> particles_, previous_particles_;
+  View<MeshContact* [mesh_contacts_per_particle]> history_, previous_history_;
 };
 
 struct MeshContactSummary {

@@ -70,16 +70,19 @@ Real least_distance_from_axis(const Vec3& q0, const Vec3& q1, const Vec3& q2)
 // RevolvedFootprint of the parts on the shared axis (mesh_contact.hpp). A
 // triangle's points lie within its corners' axial range, at most its
 // corners' largest distance from the axis (the distance from a line is
-// convex) and at least least_distance_from_axis; both ranges grown by
-// twice the reach bound where a sphere of that radius can touch it (the
-// distance from a line changes no faster than the point moves) with a
-// reach to spare: a particle out of the footprint was out of reach in the
-// step before too unless it moved more than its radius in one step, so it
-// has no contact history to clear (mesh_contact_forces skips it whole).
+// convex) and at least least_distance_from_axis; both ranges grown by the
+// reach, where a sphere of that radius can touch it (the distance from a
+// line changes no faster than the point moves), and by the larger of the
+// reach and the skin beyond it: a particle out of the footprint at a rebuild
+// of the contact search cannot reach a part before the next one (it moves
+// less than half the skin), so MeshContacts lists only those in it; and one
+// out of it in a step was out of reach in the step before too unless it
+// moved more than its radius in one step, so it has no contact history to
+// clear (mesh_contact_forces skips it whole).
 RevolvedFootprint revolved_footprint(const std::vector<MeshPartInput>& parts, const std::vector<std::size_t>& first_triangle,
-                                     const View<Real* [12]>::HostMirror& corners, Real reach)
+                                     const View<Real* [12]>::HostMirror& corners, Real reach, Real skin)
 {
-  const Real grown = 2 * reach;
+  const Real grown = reach + std::max(reach, skin);
   RevolvedFootprint f;
   std::size_t shared = 0;
   while (shared < parts.size() && !parts[shared].turns) ++shared;
@@ -151,7 +154,7 @@ RevolvedFootprint revolved_footprint(const std::vector<MeshPartInput>& parts, co
 
 }  // namespace
 
-MeshWalls upload_mesh_walls(const std::vector<MeshPartInput>& parts, Real reach, Real wear_coefficient)
+MeshWalls upload_mesh_walls(const std::vector<MeshPartInput>& parts, Real reach, Real skin, Real wear_coefficient)
 {
   if (parts.size() > static_cast<std::size_t>(max_mesh_parts))
     throw std::invalid_argument(std::to_string(parts.size()) + " mesh parts: at most " + std::to_string(max_mesh_parts));
@@ -263,7 +266,7 @@ MeshWalls upload_mesh_walls(const std::vector<MeshPartInput>& parts, Real reach,
     }
   }
   first_triangles.push_back(t);
-  walls.footprint = revolved_footprint(parts, first_triangles, corners, reach);
+  walls.footprint = revolved_footprint(parts, first_triangles, corners, reach, skin);
   walls.vertex_count = welder.count();
   walls.edge_count = static_cast<int>(edge_ids.size());
 

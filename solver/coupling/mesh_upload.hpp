@@ -21,9 +21,12 @@ struct MeshPartInput {
 };
 
 // reach: the largest particle radius (a triangle is binned wherever a sphere
-// of that radius could touch it). Throws std::invalid_argument for more than
-// max_mesh_parts parts or a degenerate triangle.
-MeshWalls upload_mesh_walls(const std::vector<MeshPartInput>& parts, Real reach, Real wear_coefficient);
+// of that radius could touch it); skin: the contact search's (the footprint
+// reaches that far beyond the reach, so that MeshContacts lists every
+// particle that can touch a part before the next rebuild). Throws
+// std::invalid_argument for more than max_mesh_parts parts or a degenerate
+// triangle.
+MeshWalls upload_mesh_walls(const std::vector<MeshPartInput>& parts, Real reach, Real skin, Real wear_coefficient);
 
 // Host copy of the parts (for setting their angles each step).
 using HostParts = View<MeshPart*>::HostMirror;

@@ -48,11 +48,11 @@ DemModel::DemModel(const scene::Scene& scene, ParticleState& state, const MeshPa
       rotations_.push_back(r);
     }
     try {
-      mesh_walls_ = coupling::upload_mesh_walls(inputs, 0.5 * scene.particles->largest_diameter(), scene.wear_coefficient);
+      mesh_walls_ = coupling::upload_mesh_walls(inputs, 0.5 * scene.particles->largest_diameter(), search_.skin(), scene.wear_coefficient);
     } catch (const std::invalid_argument& e) {
       throw InputError(InputIssue{scene.resolved.file, 0, "mesh_walls", "", e.what()});
     }
-    mesh_contacts_ = MeshContacts(state.size());
+    mesh_contacts_.update(state, mesh_walls_, search_.permutation());  // before any rebuild: every history fresh
     angular_velocity_.assign(rotations_.size(), 0.0);
   }
   spectrum_.lowest_energy = scene.spectrum.lowest_energy;
@@ -67,7 +67,7 @@ void DemModel::update_contact_search(ParticleState& state, long long step, doubl
   growth_since_rebuild_ = 0;
   const int outside = search_.rebuild(state);
   if (walls_device_.extent(0) > 0) wall_contacts_.update(state, walls_device_, search_.skin(), search_.permutation());
-  if (!rotations_.empty()) mesh_contacts_.reorder(search_.permutation());
+  if (!rotations_.empty()) mesh_contacts_.update(state, mesh_walls_, search_.permutation());
   if (outside > 0)
     throw SimulationError(step, time, std::to_string(outside) + " particle(s)",
                           "left the domain [" + scene::format_value(domain_.lower) + ", " + scene::format_value(domain_.upper) +

@@ -53,19 +53,14 @@ double distance_to(const geometry::TriangleMesh& mesh, const Vec3& x)
   return nearest;
 }
 
-TEST(RevolvedFootprint, EveryPointWithinTwiceTheReachOfAPartNamesIt)
+// Whether every point within reach + max(reach, skin) of a part is in the
+// part's footprint, over random points, half of them drawn near a surface (a
+// vertex moved by up to five times the reach) where the answer matters.
+void expect_footprint_covers(const Parts& p, const RevolvedFootprint& f, Real reach, Real skin)
 {
-  const Parts p = hig5_parts();
-  const Real reach = 0.0015;
-  const MeshWalls walls = upload_mesh_walls(p.inputs, reach, 0);
-  const RevolvedFootprint& f = walls.footprint;
-  const unsigned box_bit = 1u << (p.inputs.size() - 1);
-  EXPECT_EQ(f.loose_parts, box_bit);  // the box turns about its own axis; the static casing takes the agitator's
-
-  // Random points over the mill and the box, half of them drawn near a
-  // surface (a vertex moved by up to three times the reach) where the answer matters.
+  const Real grown = reach + std::max(reach, skin);
   std::mt19937_64 random(7);
-  std::uniform_real_distribution<double> unit(0, 1), jitter(-3 * reach, 3 * reach);
+  std::uniform_real_distribution<double> unit(0, 1), jitter(-5 * reach, 5 * reach);
   long long near_count = 0;
   for (int n = 0; n < 6000; ++n) {
     Vec3 x;
@@ -78,13 +73,26 @@ TEST(RevolvedFootprint, EveryPointWithinTwiceTheReachOfAPartNamesIt)
     }
     const unsigned named = f.parts_near(x);
     for (std::size_t k = 0; k < p.inputs.size(); ++k) {
-      if (distance_to(*p.inputs[k].mesh, x) < 2 * reach) {
+      if (distance_to(*p.inputs[k].mesh, x) < grown) {
         ++near_count;
-        EXPECT_TRUE((named >> k) & 1u) << "part " << k << " at (" << x.x << ", " << x.y << ", " << x.z << ")";
+        EXPECT_TRUE((named >> k) & 1u) << "part " << k << " at (" << x.x << ", " << x.y << ", " << x.z << "), skin " << skin;
       }
     }
   }
   EXPECT_GT(near_count, 1000);  // the draw reached the surfaces
+}
+
+TEST(RevolvedFootprint, EveryPointWithinTwiceTheReachOrTheReachAndSkinOfAPartNamesIt)
+{
+  const Parts p = hig5_parts();
+  const Real reach = 0.0015;
+  // A skin of three radii (skin_ratio 3) reaches beyond the second radius.
+  expect_footprint_covers(p, upload_mesh_walls(p.inputs, reach, 3 * reach, 0).footprint, reach, 3 * reach);
+  const MeshWalls walls = upload_mesh_walls(p.inputs, reach, 0.3 * reach, 0);
+  const RevolvedFootprint& f = walls.footprint;
+  const unsigned box_bit = 1u << (p.inputs.size() - 1);
+  EXPECT_EQ(f.loose_parts, box_bit);  // the box turns about its own axis; the static casing takes the agitator's
+  expect_footprint_covers(p, f, reach, 0.3 * reach);
 
   // Far from every wall (between the discs' rims and the casing, halfway up
   // the gap between the discs, and above the lid's reach): no part but the loose box.

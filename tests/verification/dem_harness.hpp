@@ -72,8 +72,10 @@ public:
     for (const auto& mesh : meshes_) parts.push_back({&mesh, 0, 0, 2 * stiffness, axis_point, axis});
     auto radius = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state_.position);
     for (std::size_t i = 0; i < radius.extent(0); ++i) reach = std::max(reach, radius(i, 3));
-    mesh_walls_ = coupling::upload_mesh_walls(parts, reach, wear_coefficient);
-    mesh_contacts_ = MeshContacts(state_.size());
+    mesh_walls_ = coupling::upload_mesh_walls(parts, reach, search_.skin(), wear_coefficient);
+    // The search may have been built already: list the particles near the meshes now.
+    mesh_contacts_ = MeshContacts();
+    mesh_contacts_.update(state_, mesh_walls_, search_.permutation());
     forces(0);
   }
 
@@ -129,7 +131,7 @@ private:
     if (search_.needs_rebuild(state_)) {
       search_.rebuild(state_);
       if (walls_.extent(0) > 0) wall_contacts_.update(state_, walls_, search_.skin(), search_.permutation());
-      if (!meshes_.empty()) mesh_contacts_.reorder(search_.permutation());
+      if (!meshes_.empty()) mesh_contacts_.update(state_, mesh_walls_, search_.permutation());
     }
     pairs_summary_ = particle_contact_forces(state_, search_.list(), pairs_, dt, spectrum_);
     if (walls_.extent(0) > 0) walls_summary_ = wall_contact_forces(state_, wall_contacts_, walls_, pairs_, dt);
