@@ -1,5 +1,6 @@
 #include "contact_forces.hpp"
 #include "contact_sums.hpp"
+#include "sorted_lists.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -209,14 +210,7 @@ void WallContacts::update(const ParticleState& state, const View<AnalyticWall*>&
       "millsim::carry_wall_history", range(count), KOKKOS_LAMBDA(const int q) {
         const int i = particles(q);
         const int old_index = permutation(i);
-        int lo = 0, hi = before_count;  // first candidate with before(lo) >= old_index
-        while (lo < hi) {
-          const int mid = lo + (hi - lo) / 2;
-          if (before(mid) < old_index)
-            lo = mid + 1;
-          else
-            hi = mid;
-        }
+        const int lo = first_not_below(before, before_count, old_index);
         int o = 0, o_end = 0;  // the old contacts of this particle, in wall order
         if (lo < before_count && before(lo) == old_index) {
           o = offsets_before(lo);

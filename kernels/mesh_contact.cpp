@@ -1,6 +1,7 @@
 #include "mesh_contact.hpp"
 
 #include "contact_sums.hpp"
+#include "sorted_lists.hpp"
 
 namespace millsim {
 
@@ -124,14 +125,7 @@ void MeshContacts::update(const ParticleState& state, const MeshWalls& walls, co
   Kokkos::parallel_for(
       "millsim::carry_mesh_history", range(count_), KOKKOS_LAMBDA(const int q) {
         const int old_index = permutation(particles(q));
-        int lo = 0, hi = before_count;  // first slot with before(lo) >= old_index
-        while (lo < hi) {
-          const int mid = lo + (hi - lo) / 2;
-          if (before(mid) < old_index)
-            lo = mid + 1;
-          else
-            hi = mid;
-        }
+        const int lo = first_not_below(before, before_count, old_index);
         const bool had_one = lo < before_count && before(lo) == old_index;
         for (int k = 0; k < mesh_contacts_per_particle; ++k) history(q, k) = had_one ? history_before(lo, k) : MeshContact{{0, 0, 0}, -1};
       });
