@@ -128,21 +128,6 @@ WallContacts::WallContacts(std::size_t wall_count)
   if (wall_count >= (std::size_t(1) << 31)) throw std::length_error("more than 2^31 analytic walls");
 }
 
-namespace {
-
-// Grows `view` to hold at least `count` entries; released before the larger
-// one is allocated, and with 20% headroom so that a bed settling against the
-// walls does not reallocate at every rebuild.
-template <class T>
-void reserve(View<T*>& view, std::size_t count, const char* label)
-{
-  if (view.extent(0) >= count) return;
-  view = View<T*>();
-  view = View<T*>(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(label)), static_cast<std::size_t>(count * 1.2) + 16);
-}
-
-}  // namespace
-
 void WallContacts::update(const ParticleState& state, const View<AnalyticWall*>& walls, Real margin, const View<int*>& permutation)
 {
   std::swap(particles_, previous_particles_);
@@ -171,8 +156,8 @@ void WallContacts::update(const ParticleState& state, const View<AnalyticWall*>&
   Kokkos::parallel_reduce(
       "millsim::count_particles_near_walls", range(n), KOKKOS_LAMBDA(const int i, int& sum) { sum += walls_near(i) > 0 ? 1 : 0; },
       count_);
-  reserve(particles_, static_cast<std::size_t>(count_), "millsim::wall_candidates");
-  reserve(offsets_, static_cast<std::size_t>(count_) + 1, "millsim::wall_contact_offsets");
+  reserve_rows(particles_, static_cast<std::size_t>(count_), "millsim::wall_candidates");
+  reserve_rows(offsets_, static_cast<std::size_t>(count_) + 1, "millsim::wall_contact_offsets");
   const auto particles = particles_;
   const auto offsets = offsets_;
   Kokkos::parallel_scan(
@@ -196,7 +181,7 @@ void WallContacts::update(const ParticleState& state, const View<AnalyticWall*>&
         sum += c;
       },
       total);
-  reserve(contacts_, static_cast<std::size_t>(total), "millsim::wall_contacts");
+  reserve_rows(contacts_, static_cast<std::size_t>(total), "millsim::wall_contacts");
 
   // Each listed pair takes its history from the old list if it was there:
   // the old candidates are in increasing (old) index order, so a binary

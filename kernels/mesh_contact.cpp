@@ -91,22 +91,15 @@ void MeshContacts::update(const ParticleState& state, const MeshWalls& walls, co
   previous_count_ = count_;
 
   // The particles in the footprint, in index order: counted, then listed (in
-  // arrays sized by the count, with 20% headroom so that a bed settling
-  // against the walls does not reallocate at every rebuild).
+  // arrays sized by the count, not by all the particles).
   const auto x = state.position;
   const RevolvedFootprint footprint = walls.footprint;
   const int n = static_cast<int>(state.size());
   Kokkos::parallel_reduce(
       "millsim::count_particles_near_meshes", range(n),
       KOKKOS_LAMBDA(const int i, int& sum) { sum += footprint.parts_near(row(x, i)) != 0 ? 1 : 0; }, count_);
-  if (particles_.extent(0) < static_cast<std::size_t>(count_)) {
-    const std::size_t capacity = static_cast<std::size_t>(count_ * 1.2) + 16;
-    particles_ = View<int*>();
-    history_ = View<MeshContact* [mesh_contacts_per_particle]>();
-    particles_ = View<int*>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millsim::mesh_candidates"), capacity);
-    history_ = View<MeshContact* [mesh_contacts_per_particle]>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millsim::mesh_history"),
-                                                               capacity);
-  }
+  reserve_rows(particles_, static_cast<std::size_t>(count_), "millsim::mesh_candidates");
+  reserve_rows(history_, static_cast<std::size_t>(count_), "millsim::mesh_history");
   const auto particles = particles_;
   Kokkos::parallel_scan(
       "millsim::particles_near_meshes", range(n), KOKKOS_LAMBDA(const int i, int& next, const bool final) {
