@@ -72,6 +72,9 @@ find_package(toml11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+# CHOLMOD is not linked: solver/pfem/cholmod_library.cpp loads its shared
+# object when a pressure system is first factorised. Found here so that a
+# machine without it fails at configure time, not in a fluid run.
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 
 # Warnings apply to project code only (third-party headers come in as SYSTEM).

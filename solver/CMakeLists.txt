@@ -12,6 +12,7 @@ add_library(millsim_solver STATIC
   dem/saved_bed.cpp
   pfem/algebraic_multigrid.cpp
   pfem/blas_threads.cpp
+  pfem/cholmod_library.cpp
   pfem/fluid_box.cpp
   pfem/fluid_domain.cpp
   pfem/fractional_step.cpp
@@ -41,7 +42,7 @@ target_include_directories(millsim_solver PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(millsim_solver SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS} ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(millsim_solver
   PUBLIC millsim_kernels millsim_geometry ${HDF5_C_LIBRARIES}
-  PRIVATE ${CHOLMOD_LIBRARY} ${CMAKE_DL_LIBS} toml11::toml11 nlohmann_json::nlohmann_json CLI11::CLI11 millsim_warnings)
+  PRIVATE ${CMAKE_DL_LIBS} toml11::toml11 nlohmann_json::nlohmann_json CLI11::CLI11 millsim_warnings)
 target_compile_definitions(millsim_solver PRIVATE
   MILLSIM_VERSION="${PROJECT_VERSION}"
   MILLSIM_BUILD_TYPE="$<IF:$<BOOL:${CMAKE_BUILD_TYPE}>,${CMAKE_BUILD_TYPE},unspecified>")

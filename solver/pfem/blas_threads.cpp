@@ -1,17 +1,20 @@
 #include "blas_threads.hpp"
 
+#include "cholmod_library.hpp"
+
 #include <dlfcn.h>
 
 namespace millsim::pfem {
 
 namespace {
 
-// Looked up in the process's global symbols (RTLD_DEFAULT): libblas.so.3 is
-// linked through CHOLMOD, so OpenBLAS, when it is the one installed, is there.
+// Looked up among CHOLMOD's dependencies (loaded here if they are not yet):
+// libblas.so.3 is one of them, so OpenBLAS, when it is the one installed, is
+// there.
 template <class Function>
 Function* openblas(const char* name)
 {
-  return reinterpret_cast<Function*>(dlsym(RTLD_DEFAULT, name));
+  return reinterpret_cast<Function*>(dlsym(cholmod_library().handle, name));
 }
 
 }  // namespace

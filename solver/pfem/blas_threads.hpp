@@ -3,7 +3,8 @@
 // Debian's default libblas.so.3 is OpenBLAS, which starts one thread per core
 // whatever the run's --threads says; these set and read its count, through
 // the symbols it exports, so that any other BLAS (reference, BLIS, MKL) still
-// links and is left as it is.
+// works and is left as it is. Either call loads CHOLMOD, and the BLAS with
+// it, if no factorisation has yet (cholmod_library.hpp).
 
 namespace millsim::pfem {
 

@@ -2,12 +2,12 @@
 
 #include "algebraic_multigrid.hpp"
 #include "blas_threads.hpp"
+#include "cholmod_library.hpp"
 #include "conjugate_gradients.hpp"
 #include "p1_tetrahedron.hpp"
 #include "thread_blocks.hpp"
 
 #include <Eigen/Sparse>
-#include <cholmod.h>
 
 #include <algorithm>
 #include <chrono>
@@ -17,14 +17,22 @@
 
 namespace millsim::pfem {
 
+// Made at the first factorisation, which loads the library
+// (cholmod_library.hpp): a system that the iterative solvers handle alone
+// never maps it.
 struct LaplaceSystem::Cholmod {
+  const CholmodLibrary& lib = cholmod_library();
   cholmod_common common;
   cholmod_factor* factor = nullptr;
-  Cholmod() { cholmod_start(&common); }
+  Cholmod() { lib.start(&common); }
   ~Cholmod()
   {
-    if (factor) cholmod_free_factor(&factor, &common);
-    cholmod_finish(&common);
+    free_factor();
+    lib.finish(&common);
+  }
+  void free_factor()
+  {
+    if (factor) lib.free_factor(&factor, &common);
   }
 };
 
@@ -88,7 +96,7 @@ double seconds_since(std::chrono::steady_clock::time_point start)
 }  // namespace
 
 LaplaceSystem::LaplaceSystem(LinearSolver solver)
-  : solver_(solver), cholmod_(std::make_unique<Cholmod>()), sparse_(std::make_unique<Sparse>())
+  : solver_(solver), sparse_(std::make_unique<Sparse>())
 {
 }
 LaplaceSystem::~LaplaceSystem() = default;
@@ -147,7 +155,7 @@ void LaplaceSystem::assemble(const std::vector<Eigen::Vector3d>& nodes, const st
   }
   const int n = unknowns();
   if (n == 0) {  // every node held (or no mesh): p = 0, nothing to factorise
-    if (cholmod_->factor) cholmod_free_factor(&cholmod_->factor, &cholmod_->common);
+    if (cholmod_) cholmod_->free_factor();
     pattern_outer_.clear();
     pattern_inner_.clear();
     return;
@@ -343,6 +351,7 @@ void LaplaceSystem::factorise_cholesky(bool same_structure)
   a.sorted = 1;
   a.packed = 1;
 
+  if (!cholmod_) cholmod_ = std::make_unique<Cholmod>();
   cholmod_common& c = cholmod_->common;
   auto start = std::chrono::steady_clock::now();
   // Compared in place; copied only when it changed (a remesh).
@@ -351,8 +360,8 @@ void LaplaceSystem::factorise_cholesky(bool same_structure)
                             std::equal(pattern_outer_.begin(), pattern_outer_.end(), k.outerIndexPtr()) &&
                             std::equal(pattern_inner_.begin(), pattern_inner_.end(), k.innerIndexPtr())));
   if (!same_pattern) {
-    if (cholmod_->factor) cholmod_free_factor(&cholmod_->factor, &c);
-    cholmod_->factor = cholmod_analyze(&a, &c);
+    cholmod_->free_factor();
+    cholmod_->factor = cholmod_->lib.analyze(&a, &c);
     if (!cholmod_->factor) throw std::runtime_error("LaplaceSystem: CHOLMOD analysis failed (status " + std::to_string(c.status) + ")");
     pattern_outer_.assign(k.outerIndexPtr(), k.outerIndexPtr() + n + 1);
     pattern_inner_.assign(k.innerIndexPtr(), k.innerIndexPtr() + k.nonZeros());
@@ -365,7 +374,7 @@ void LaplaceSystem::factorise_cholesky(bool same_structure)
   const int threads = host_threads();
   if (blas_threads() != threads) set_blas_threads(threads);
   start = std::chrono::steady_clock::now();
-  cholmod_factorize(&a, cholmod_->factor, &c);
+  cholmod_->lib.factorize(&a, cholmod_->factor, &c);
   timings_.factorise_s += seconds_since(start);
   ++factorisations_;
   if (c.status == CHOLMOD_NOT_POSDEF)
@@ -392,7 +401,6 @@ std::vector<double> LaplaceSystem::solve(const std::vector<double>& rhs, const s
       if (unknown_of_node_[i] < 0) x[i] = held_values[i];
   if (unknown_node_.empty()) return x;
   const auto start = std::chrono::steady_clock::now();
-  cholmod_common& c = cholmod_->common;
   std::vector<double> b(unknown_node_.size());
   for (std::size_t u = 0; u < b.size(); ++u) b[u] = rhs[static_cast<std::size_t>(unknown_node_[u])];
   if (!held_values.empty())
@@ -453,11 +461,12 @@ std::vector<double> LaplaceSystem::solve(const std::vector<double>& rhs, const s
   bd.x = b.data();
   bd.xtype = CHOLMOD_REAL;
   bd.dtype = CHOLMOD_DOUBLE;
-  cholmod_dense* solution = cholmod_solve(CHOLMOD_A, cholmod_->factor, &bd, &c);
+  cholmod_common& c = cholmod_->common;
+  cholmod_dense* solution = cholmod_->lib.solve(CHOLMOD_A, cholmod_->factor, &bd, &c);
   if (!solution) throw std::runtime_error("LaplaceSystem: CHOLMOD solve failed (status " + std::to_string(c.status) + ")");
   const double* values = static_cast<const double*>(solution->x);
   for (std::size_t u = 0; u < b.size(); ++u) x[static_cast<std::size_t>(unknown_node_[u])] = values[u];
-  cholmod_free_dense(&solution, &c);
+  cholmod_->lib.free_dense(&solution, &c);
   timings_.solve_s += seconds_since(start);
   return x;
 }

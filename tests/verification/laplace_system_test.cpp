@@ -5,6 +5,7 @@
 
 #include "geometry/alpha_mesh.hpp"
 #include "solver/pfem/p1_tetrahedron.hpp"
+#include "solver/pfem/cholmod_library.hpp"
 #include "solver/pfem/laplace_system.hpp"
 
 #include <Eigen/Geometry>
@@ -12,7 +13,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <random>
+#include <string>
 
 namespace millsim::pfem {
 namespace {
@@ -183,6 +186,47 @@ TEST(LaplaceSystem, HeldValuesAndTheMassShiftGiveTheClosedForms)
   system.assemble(c.nodes, c.mesh.tetrahedra, c.mesh.on_boundary, {}, shift);
   const std::vector<double> constant = system.solve(rhs, std::vector<double>(c.nodes.size(), value));
   for (std::size_t i = 0; i < c.nodes.size(); ++i) EXPECT_NEAR(constant[i], value, 1e-12) << i;
+}
+
+// Whether a shared object whose file name contains `name` is mapped into
+// this process (Linux: /proc/self/maps).
+bool mapped(const std::string& name)
+{
+  std::ifstream maps("/proc/self/maps");
+  for (std::string line; std::getline(maps, line);)
+    if (line.find(name) != std::string::npos) return true;
+  return false;
+}
+
+TEST(LaplaceSystem, CholmodAndItsBlasAreLoadedByTheFirstFactorisationOnly)
+{
+  // CHOLMOD is not linked (cholmod_library.hpp): a process that solves
+  // with converging iterations only, or no fluid at all, never maps it and
+  // the BLAS under it. CTest runs each test in a process of its own; run
+  // with the others in one process, an earlier test may have loaded it.
+  if (!std::ifstream("/proc/self/maps")) GTEST_SKIP() << "no /proc/self/maps to read the mappings from";
+  if (cholmod_library_loaded()) GTEST_SKIP() << "CHOLMOD was loaded by an earlier test in this process";
+  ASSERT_FALSE(mapped("libcholmod.so")) << "mapped before any factorisation: linked into the executable";
+  // The linear field of HeldValuesAndTheMassShiftGiveTheClosedForms: P1
+  // holds it exactly, so the multigrid's 1e-10 relative residual bounds the
+  // error (1e-9 of values of order 1) and the Cholesky solve's is round-off.
+  const CubeMesh c = unit_cube(6);
+  std::vector<double> held_values(c.nodes.size()), zero(c.nodes.size(), 0.0);
+  for (std::size_t i = 0; i < c.nodes.size(); ++i) held_values[i] = c.nodes[i].dot(Eigen::Vector3d(1, 2, 3));
+  LaplaceSystem iterative(LinearSolver::multigrid);
+  iterative.assemble(c.nodes, c.mesh.tetrahedra, c.mesh.on_boundary);
+  const std::vector<double> by_multigrid = iterative.solve(zero, held_values);
+  ASSERT_EQ(iterative.last_timings().fallbacks, 0);
+  for (std::size_t i = 0; i < c.nodes.size(); ++i) EXPECT_NEAR(by_multigrid[i], held_values[i], 1e-9) << i;
+  EXPECT_FALSE(mapped("libcholmod.so"));
+  EXPECT_FALSE(mapped("libblas.so"));
+
+  LaplaceSystem direct(LinearSolver::cholesky);
+  EXPECT_FALSE(mapped("libcholmod.so"));  // not by making the system either
+  direct.assemble(c.nodes, c.mesh.tetrahedra, c.mesh.on_boundary);
+  EXPECT_TRUE(mapped("libcholmod.so"));
+  const std::vector<double> by_cholesky = direct.solve(zero, held_values);
+  for (std::size_t i = 0; i < c.nodes.size(); ++i) EXPECT_NEAR(by_cholesky[i], held_values[i], 1e-12) << i;
 }
 
 TEST(LaplaceSystem, DiagonalRobinTermGivesTheClosedForm)
