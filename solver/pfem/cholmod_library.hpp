@@ -1,12 +1,13 @@
 #pragma once
 // CHOLMOD, and with it the BLAS and LAPACK under its supernodal
 // factorisation, loaded (dlopen) the first time a pressure system is
-// factorised instead of linked into the executable. A run that never
-// factorises (the grinding media alone, or a fluid whose iterative solves
-// converge) then never maps them: OpenBLAS, LAPACK, libgfortran, METIS and
-// the rest are about 3 MB of resident pages once loaded, most of it the
+// factorised instead of linked into the executable, so that a run of the
+// grinding media alone never maps them: OpenBLAS, LAPACK, libgfortran, METIS
+// and the rest are about 3 MB of resident pages once loaded, most of it the
 // relocations and symbol tables the loader reads, which at 1e5 beads is 30
-// bytes per particle (docs/performance.md, Memory).
+// bytes per particle (docs/performance.md, Memory). A fluid run loads it as
+// it starts (run/fluid_run), so that a machine without it says so before
+// the first step.
 
 #include <cholmod.h>
 

@@ -1,6 +1,7 @@
 #include "fluid_run.hpp"
 
 #include "solver/errors.hpp"
+#include "solver/pfem/cholmod_library.hpp"
 #include "solver/scene/scene_schema.hpp"
 
 #include <chrono>
@@ -38,6 +39,10 @@ FluidRun::FluidRun(pfem::FluidDomain& fluid, std::string model, const scene::Par
       initial_volume_(fluid.volume()),
       initial_extent_(fluid_extent(fluid))
 {
+  // The pressure solve falls back to CHOLMOD (loaded on first use, not
+  // linked) wherever its iterations stall: loaded here, so that a machine
+  // without it says so before the first step, not at some step of the run.
+  pfem::cholmod_library();
 }
 
 void FluidRun::advance(long long step, double dt, const Eigen::Vector3d& gravity)
