@@ -12,6 +12,13 @@ namespace {
 
 std::atomic<bool> loaded{false};
 
+// The loader's reason for the last failure, as ": reason" (empty if none).
+std::string loader_reason()
+{
+  const char* why = dlerror();
+  return why ? std::string(": ") + why : std::string();
+}
+
 // SuiteSparse gives CHOLMOD's shared object the major version of its
 // header (libcholmod.so.3 for CHOLMOD 3.x); the unversioned name, a
 // development link, is the fallback.
@@ -29,10 +36,7 @@ template <class Function>
 void bind(void* handle, const char* name, Function& into)
 {
   into = reinterpret_cast<Function>(dlsym(handle, name));
-  if (!into) {
-    const char* why = dlerror();
-    throw std::runtime_error(std::string("the CHOLMOD library loaded has no ") + name + (why ? std::string(": ") + why : std::string()));
-  }
+  if (!into) throw std::runtime_error(std::string("the CHOLMOD library loaded has no ") + name + loader_reason());
 }
 
 CholmodLibrary load()
@@ -41,11 +45,8 @@ CholmodLibrary load()
   CholmodLibrary lib{};
   lib.handle = open_cholmod(names);
   if (!lib.handle)
-  {
-    const char* why = dlerror();
-    throw std::runtime_error("cannot load CHOLMOD (" + names + "), which the pressure solve needs" + (why ? std::string(": ") + why : std::string()) +
+    throw std::runtime_error("cannot load CHOLMOD (" + names + "), which the pressure solve needs" + loader_reason() +
                              " (scripts/setup installs it: Debian's libsuitesparse-dev)");
-  }
   bind(lib.handle, "cholmod_start", lib.start);
   bind(lib.handle, "cholmod_finish", lib.finish);
   bind(lib.handle, "cholmod_analyze", lib.analyze);
@@ -65,6 +66,9 @@ const CholmodLibrary& cholmod_library()
   return lib;
 }
 
-bool cholmod_library_loaded() { return loaded; }
+bool cholmod_library_loaded()
+{
+  return loaded;
+}
 
 }  // namespace millsim::pfem
