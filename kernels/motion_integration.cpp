@@ -10,8 +10,7 @@ namespace {
 struct Kick {
   View<Real* [4]> position;  // for the radius in column 3
   View<Real* [3]> velocity, angular_velocity, force, torque;
-  View<int*> material;
-  View<SolidMaterial*> solids;
+  ParticleMass mass;
   Real tau;  // s
   Real g[3];
 
@@ -21,8 +20,7 @@ struct Kick {
         angular_velocity(state.angular_velocity),
         force(state.force),
         torque(state.torque),
-        material(state.material),
-        solids(state.solids),
+        mass(state),
         tau(duration),
         g{gravity[0], gravity[1], gravity[2]}
   {
@@ -30,7 +28,7 @@ struct Kick {
 
   KOKKOS_INLINE_FUNCTION void operator()(const int i) const
   {
-    const Real r = position(i, 3), m = solids(material(i)).mass(r);
+    const Real r = position(i, 3), m = mass(i);
     const Real inv_mass = Real(1) / m;
     const Real inv_inertia = Real(1) / sphere_inertia(m, r);
     for (int d = 0; d < 3; ++d) {

@@ -19,19 +19,6 @@ std::string loader_reason()
   return why ? std::string(": ") + why : std::string();
 }
 
-// SuiteSparse gives CHOLMOD's shared object the major version of its
-// header (libcholmod.so.3 for CHOLMOD 3.x); the unversioned name, a
-// development link, is the fallback.
-void* open_cholmod(std::string& names)
-{
-  const std::string versioned = "libcholmod.so." + std::to_string(CHOLMOD_MAIN_VERSION);
-  names = versioned + " or libcholmod.so";
-  // RTLD_LOCAL: its symbols (and the BLAS's) stay out of the global scope;
-  // they are reached through the handle only.
-  if (void* h = dlopen(versioned.c_str(), RTLD_NOW | RTLD_LOCAL)) return h;
-  return dlopen("libcholmod.so", RTLD_NOW | RTLD_LOCAL);
-}
-
 template <class Function>
 void bind(void* handle, const char* name, Function& into)
 {
@@ -41,12 +28,17 @@ void bind(void* handle, const char* name, Function& into)
 
 CholmodLibrary load()
 {
-  std::string names;
+  // SuiteSparse gives CHOLMOD's shared object the major version of its
+  // header (libcholmod.so.3 for CHOLMOD 3.x); the unversioned name, a
+  // development link, is the fallback. RTLD_LOCAL: its symbols (and the
+  // BLAS's) stay out of the global scope, reached through the handle only.
+  const std::string versioned = "libcholmod.so." + std::to_string(CHOLMOD_MAIN_VERSION);
   CholmodLibrary lib{};
-  lib.handle = open_cholmod(names);
+  lib.handle = dlopen(versioned.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!lib.handle) lib.handle = dlopen("libcholmod.so", RTLD_NOW | RTLD_LOCAL);
   if (!lib.handle)
-    throw std::runtime_error("cannot load CHOLMOD (" + names + "), which the pressure solve needs" + loader_reason() +
-                             " (scripts/setup installs it: Debian's libsuitesparse-dev)");
+    throw std::runtime_error("cannot load CHOLMOD (" + versioned + " or libcholmod.so), which the pressure solve needs" +
+                             loader_reason() + " (scripts/setup installs it: Debian's libsuitesparse-dev)");
   bind(lib.handle, "cholmod_start", lib.start);
   bind(lib.handle, "cholmod_finish", lib.finish);
   bind(lib.handle, "cholmod_analyze", lib.analyze);
