@@ -101,7 +101,9 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
                 const Real position = energy > 0 ? (math::log10(energy) - log_lowest) * bins_per_decade : Real(-1);
                 if (position >= 0) {  // below the lowest edge: not counted (paper: lower limit 1e-15 J)
                   const int bin = position < last_bin ? static_cast<int>(position) : last_bin;
-                  Kokkos::atomic_increment(&counts(bin));
+                  // atomic_add, not atomic_increment: Kokkos 4 deprecates the latter (kept only
+                  // with KOKKOS_ENABLE_DEPRECATED_CODE_4) and Kokkos 5 removes it.
+                  Kokkos::atomic_add(&counts(bin), 1LL);
                 }
               }
               slot.set_touching(true);

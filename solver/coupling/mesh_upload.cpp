@@ -80,7 +80,7 @@ Real least_distance_from_axis(const Vec3& q0, const Vec3& q1, const Vec3& q2)
 // moved more than its radius in one step, so it has no contact history to
 // clear (mesh_contact_forces skips it whole).
 RevolvedFootprint revolved_footprint(const std::vector<MeshPartInput>& parts, const std::vector<std::size_t>& first_triangle,
-                                     const View<Real* [12]>::HostMirror& corners, Real reach, Real skin)
+                                     const View<Real* [12]>::host_mirror_type& corners, Real reach, Real skin)
 {
   const Real grown = reach + std::max(reach, skin);
   RevolvedFootprint f;

@@ -29,7 +29,7 @@ struct MeshPartInput {
 MeshWalls upload_mesh_walls(const std::vector<MeshPartInput>& parts, Real reach, Real skin, Real wear_coefficient);
 
 // Host copy of the parts (for setting their angles each step).
-using HostParts = View<MeshPart*>::HostMirror;
+using HostParts = View<MeshPart*>::host_mirror_type;
 
 // Sets each part's rotation angle (rad) and angular velocity (rad/s), and
 // copies them to the device.

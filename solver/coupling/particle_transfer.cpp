@@ -56,8 +56,8 @@ struct FrameRows {
   View<Real**> vectors;  // frame_block_rows × 3
   View<Real**> scalars;  // frame_block_rows × 1
   View<int*> integers;   // frame_block_rows
-  View<Real**>::HostMirror vectors_host, scalars_host;
-  View<int*>::HostMirror integers_host;
+  View<Real**>::host_mirror_type vectors_host, scalars_host;
+  View<int*>::host_mirror_type integers_host;
 };
 using SharedRows = std::shared_ptr<const FrameRows>;
 
