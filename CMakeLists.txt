@@ -38,6 +38,19 @@ elseif(MILLSIM_EXECUTION_SPACE STREQUAL "Serial")
 elseif(NOT MILLSIM_EXECUTION_SPACE STREQUAL "Default")
   message(FATAL_ERROR "MILLSIM_EXECUTION_SPACE must be Default, Serial or OpenMP, not '${MILLSIM_EXECUTION_SPACE}'")
 endif()
+# Kokkos 5 needs C++20 (its target would raise the standard silently; say it).
+if(Kokkos_VERSION VERSION_GREATER_EQUAL 5.0)
+  set(CMAKE_CXX_STANDARD 20)
+endif()
+# The kernels are KOKKOS_LAMBDAs: a CUDA Kokkos before 4.1 compiles them only
+# with its lambda option on (from 4.1 it is always on, and the option is gone).
+if(Kokkos_ENABLE_CUDA AND Kokkos_VERSION VERSION_LESS 4.1)
+  kokkos_check(OPTIONS CUDA_LAMBDA RETURN_VALUE _millsim_cuda_lambda)
+  if(NOT _millsim_cuda_lambda)
+    message(FATAL_ERROR "The Kokkos ${Kokkos_VERSION} in ${Kokkos_DIR} has CUDA without lambdas: rebuild it with "
+                        "-DKokkos_ENABLE_CUDA_LAMBDA=ON, or use a Kokkos >= 4.1 (docs/development.md)")
+  endif()
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
