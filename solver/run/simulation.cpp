@@ -35,12 +35,19 @@ namespace fs = std::filesystem;
 namespace {
 
 // Removes what an earlier run left in the directory (only millsim's own
-// files), so no stale frame can be mistaken for this run's.
+// files), so no stale frame can be mistaken for this run's: its outputs, and
+// the temporaries of a write it was killed in (io::temporary_path_for names
+// them ".NAME.tmp.PID").
 void prepare_directory(const fs::path& directory)
 {
   fs::create_directories(directory);
-  for (const char* name : {"summary.json", "timeseries.csv", "spectrum.csv", "results.h5", "results.xdmf", "scene.toml"})
-    fs::remove(directory / name);
+  const std::vector<std::string> names{"summary.json", "timeseries.csv", "spectrum.csv", "results.h5", "results.xdmf", "scene.toml"};
+  for (const auto& name : names) fs::remove(directory / name);
+  for (const auto& entry : fs::directory_iterator(directory)) {
+    const std::string file = entry.path().filename().string();
+    for (const auto& name : names)
+      if (file.rfind("." + name + ".tmp.", 0) == 0) fs::remove(entry.path());
+  }
   fs::remove_all(directory / "frames");
 }
 
