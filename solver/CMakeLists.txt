@@ -26,6 +26,7 @@ add_library(millsim_solver STATIC
   io/spectrum_output.cpp
   io/timeseries_writer.cpp
   run/fluid_run.cpp
+  run/interruption.cpp
   run/phase_timers.cpp
   run/power_meter.cpp
   run/progress_meter.cpp

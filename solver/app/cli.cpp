@@ -5,6 +5,7 @@
 #include "solver/dem/insertion.hpp"
 #include "solver/dem/saved_bed.hpp"
 #include "solver/errors.hpp"
+#include "solver/run/interruption.hpp"
 #include "solver/run/simulation.hpp"
 #include "solver/scene/scene.hpp"
 
@@ -183,6 +184,12 @@ int run_cli(int argc, const char* const* argv, const CliEnvironment& env)
     options.progress_on_terminal = env.stderr_is_terminal;
     KokkosSession kokkos(env.manage_kokkos, threads);
     const run::RunResult result = run::run_simulation(scene, options, env.err);
+    if (result.interrupted_by) {
+      env.err << "millsim: interrupted by " << run::signal_name(result.interrupted_by) << " at step " << result.steps << ", t = "
+              << result.simulated_time << " s; the outputs up to then are complete in " << options.output_directory.string() << "\n";
+      env.out << options.output_directory.string() << "\n";
+      return 128 + result.interrupted_by;  // the shell's status for a process ended by that signal
+    }
     if (!quiet)
       env.err << "millsim: " << result.steps << " steps, " << result.simulated_time << " s simulated in " << result.wall_time
               << " s; results in " << options.output_directory.string() << "\n";

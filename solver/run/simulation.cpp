@@ -1,6 +1,7 @@
 #include "simulation.hpp"
 
 #include "fluid_run.hpp"
+#include "interruption.hpp"
 #include "kernels/motion_integration.hpp"
 #include "kernels/state_diagnostics.hpp"
 #include "phase_timers.hpp"
@@ -152,6 +153,7 @@ public:
     }
     ProgressMeter progress(log_, options_.show_progress, options_.progress_on_terminal, scene_.end_time, total_steps_,
                            scene_.progress_interval);
+    const InterruptionGuard interruption;
     try {
       write_output(0);
       for (long long step = 1; step <= total_steps_; ++step) {
@@ -161,6 +163,21 @@ public:
         if (check) check_state(step);
         if (output) write_output(step);
         progress.update(step * dt_, step);
+        const int signal = step < total_steps_ ? InterruptionGuard::requested() : 0;  // at the last step: completed anyway
+        if (signal) {
+          // The state the user stopped at, with its full-step velocities
+          // (advance may have deferred their closing half kick), checked like
+          // every output.
+          if (!check) {
+            synchronise_velocities();
+            check_state(step);
+          }
+          if (!output) write_output(step);
+          progress.finish(step * dt_, step);
+          interrupted_by_ = signal;
+          write_summary("interrupted", nullptr);
+          return {step, step * dt_, wall_time(), signal};
+        }
       }
     } catch (const SimulationError& failure) {
       progress.finish(failure.time(), failure.step());
@@ -212,6 +229,15 @@ private:
       std::snprintf(line, sizeof line, "millsim: inserted %zu particles, %.6g kg, packing fraction %.4f of the region (%zu lattice sites); time step %.4g s\n",
                     r.count, r.mass, r.packing_fraction, r.lattice_sites, dt_);
     log_ << line;
+  }
+
+  // Completes a closing half kick that advance deferred.
+  void synchronise_velocities()
+  {
+    if (!half_kick_deferred_) return;
+    auto timer = timers_.measure("integrate");
+    half_kick(world_.particles, scene_.gravity, dt_);
+    half_kick_deferred_ = false;
   }
 
   // Velocity Verlet: kick, drift, forces at the new positions, kick. Gravity
@@ -466,6 +492,8 @@ private:
     nlohmann::ordered_json phases = nlohmann::ordered_json::object();
     for (const auto& [name, seconds] : timers_.phases()) phases[name] = seconds;
     s["phase_times_s"] = phases;
+    if (interrupted_by_)
+      s["interrupted"] = {{"signal", signal_name(interrupted_by_)}, {"step", last_output_step_}, {"time_s", last_output_step_ * dt_}};
     if (failure) {
       s["error"] = {{"step", failure->step()},
                     {"time_s", failure->time()},
@@ -492,6 +520,7 @@ private:
   PhaseTimers timers_;
   std::optional<io::ResultsWriter> results_;
   std::optional<io::TimeseriesWriter> timeseries_;
+  int interrupted_by_ = 0;  // the signal that stopped the run (InterruptionGuard), or 0
   bool half_kick_deferred_ = false;  // the particles' velocities are half a step behind (advance)
   long long last_output_step_ = 0;
 };

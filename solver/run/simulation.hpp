@@ -21,10 +21,12 @@ struct RunResult {
   long long steps = 0;
   double simulated_time = 0;  // s
   double wall_time = 0;       // s
+  int interrupted_by = 0;     // SIGINT or SIGTERM if one stopped the run early (interruption.hpp), else 0
 };
 
 // Throws SimulationError (after recording it in summary.json) when the state
-// goes bad; the outputs written before stay complete and readable.
+// goes bad; the outputs written before stay complete and readable. Stops
+// after the current step, with an output of it, on SIGINT or SIGTERM.
 RunResult run_simulation(const scene::Scene& scene, const RunOptions& options, std::ostream& log);
 
 }  // namespace millsim::run
