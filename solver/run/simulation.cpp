@@ -231,7 +231,8 @@ private:
     log_ << line;
   }
 
-  // Completes a closing half kick that advance deferred.
+  // Completes a closing half kick that advance deferred (the full-step
+  // velocities, for whatever reads them: an output, a check, the power window).
   void synchronise_velocities()
   {
     if (!half_kick_deferred_) return;
@@ -299,12 +300,8 @@ private:
       power_->add(step * dt_, dt_, torque, power, absorbed, fluid_ ? fluid_->drive_power() : 0.0);
     const bool window_opens = power_ && power_->window_open(step * dt_) && !power_->window_open((step - 1) * dt_);
     if (!fluid_only()) {
-      if (synchronise || window_opens || fluid_) {
-        auto timer = timers_.measure("integrate");
-        half_kick(world_.particles, scene_.gravity, dt_);
-      } else {
-        half_kick_deferred_ = true;
-      }
+      half_kick_deferred_ = true;
+      if (synchronise || window_opens || fluid_) synchronise_velocities();
     }
     if (window_opens) {
       auto timer = timers_.measure("diagnostics");

@@ -21,6 +21,7 @@
 #include <signal.h>
 #include <spawn.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -209,8 +210,9 @@ TEST(StoppedRun, InterruptedItEndsWithTheStepItWasStoppedAt)
                                       "particles.region.upper=[0.085, 0.097, 0.035]", "output.interval=0.02"});
     ASSERT_GT(pid, 0);
     EXPECT_GT(wait_for_outputs(pid, dir, 2), 0);
-    // Into the steps after that output (each about 1 ms here), not in its writing.
-    std::this_thread::sleep_for(std::chrono::milliseconds(60));
+    // Into the steps after that output (each about 1 ms here, 200 to the next
+    // output), well clear of its writing and its fsyncs.
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
     kill(pid, signal);
     int status = 0;
     waitpid(pid, &status, 0);
