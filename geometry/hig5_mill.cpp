@@ -23,6 +23,17 @@ std::size_t Hig5Mill::triangle_count() const
   return n;
 }
 
+double hig5_triangle_bound(const Hig5Dimensions& d)
+{
+  const auto parts = [&](double length) { return std::max(1.0, std::ceil(length / d.element_size)); };
+  const double R = 0.5 * d.chamber_diameter, r_disc = 0.5 * d.disc_diameter;
+  const double around = std::max(12.0, parts(2 * M_PI * R));
+  const double casing = parts(d.chamber_height) + 2 * parts(R);
+  const double shaft = parts(d.chamber_height - d.bottom_clearance);
+  const double discs = d.disc_count * (2 * parts(r_disc) + parts(d.disc_thickness));
+  return 2 * around * (casing + shaft + discs);
+}
+
 Hig5Mill make_hig5_mill(const Hig5Dimensions& d)
 {
   const double R = 0.5 * d.chamber_diameter, r_shaft = 0.5 * d.shaft_diameter, r_disc = 0.5 * d.disc_diameter;

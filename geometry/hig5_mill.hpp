@@ -44,4 +44,9 @@ struct Hig5Mill {
 // (discs wider than the chamber, discs above the lid, shaft wider than a disc).
 Hig5Mill make_hig5_mill(const Hig5Dimensions& d);
 
+// At least as many triangles as make_hig5_mill(d) makes (2 per quad of every
+// tube and ring), in floating point so that a mistaken element_size cannot
+// overflow it: to refuse a mesh before it is built.
+double hig5_triangle_bound(const Hig5Dimensions& d);
+
 }  // namespace millsim::geometry

@@ -96,7 +96,7 @@ def plot_power(runs, out):
             ax.hlines(summary["power_W_mean"], start, end, colors=line.get_color(), linestyles="--")
         drawn = True
     if not drawn:
-        return "no run has a turning part"
+        return "no run has drawn power yet (no turning part, or not turning before the last output)"
     finish(fig, ax, out, "power.png", "time [s]", "drive power [W] (mean per output interval)", "Power draw (dashed: mean over the steady window)")
     return None
 
@@ -393,11 +393,14 @@ def plot_fluid_sections(runs, out):
 
 
 def main():
-    parser = argparse.ArgumentParser(description="Plot millsim run directories as PNG files.")
+    parser = argparse.ArgumentParser(prog="scripts/plot", description="Plot millsim run directories as PNG files.")
     parser.add_argument("runs", nargs="+", metavar="RUN_DIR")
     parser.add_argument("--out", default="plots", help="folder for the PNG files (default: plots)")
     args = parser.parse_args()
     for run in args.runs:
+        if not os.path.isdir(run):
+            print(f"plot: {run}: no such directory (expected a millsim run directory)", file=sys.stderr)
+            sys.exit(2)
         for needed in ("summary.json", "timeseries.csv"):
             if not os.path.isfile(os.path.join(run, needed)):
                 print(f"plot: {run}: no {needed} (not a millsim run directory?)", file=sys.stderr)

@@ -11,11 +11,17 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <optional>
 #include <sstream>
 #include <string>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 namespace millsim::app {
 
@@ -79,15 +85,36 @@ void print_info(std::ostream& out)
   for (const auto& [name, value] : build_features()) line(name, value);
 }
 
+// The run directory is checked before any work starts: a directory, or one
+// that can be created, that millsim can write into (probed with a file, which
+// also catches read-only mounts and a root that permissions do not stop).
+// What this check creates it removes again, so a scene refused later (its
+// particles do not fit) leaves nothing behind; the run makes the directory
+// when it starts writing.
 fs::path checked_output_directory(const std::string& requested, const std::string& scene_file)
 {
   const fs::path directory = requested.empty() ? fs::path("runs") / fs::path(scene_file).stem() : fs::path(requested);
   std::error_code error;
   if (fs::exists(directory, error) && !fs::is_directory(directory, error))
     throw InputError(InputIssue{"command line", 0, "--out", directory.string(), "expected a directory, and this is a file"});
+  fs::path created;  // the outermost folder that does not exist yet
+  for (fs::path p = fs::absolute(directory, error); !p.empty() && !fs::exists(p, error); p = p.parent_path()) {
+    created = p;
+    if (p == p.parent_path()) break;
+  }
   fs::create_directories(directory, error);
   if (error)
     throw InputError(InputIssue{"command line", 0, "--out", directory.string(), "expected a directory millsim can create: " + error.message()});
+  const fs::path probe = directory / (".millsim-write-test." + std::to_string(::getpid()));
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0600);
+  const std::string reason = fd < 0 ? std::strerror(errno) : "";
+  if (fd >= 0) {
+    ::close(fd);
+    fs::remove(probe, error);
+  }
+  if (!created.empty()) fs::remove_all(created, error);
+  if (fd < 0)
+    throw InputError(InputIssue{"command line", 0, "--out", directory.string(), "expected a directory millsim can write into: " + reason});
   return directory;
 }
 
@@ -139,7 +166,16 @@ int run_cli(int argc, const char* const* argv, const CliEnvironment& env)
     env.out << millsim_version() << "\n";
     return exit_success;
   } catch (const CLI::ParseError& e) {
-    env.err << "millsim: " << e.what() << " (millsim --help lists the commands)\n";
+    // No command, or a first word that is none: CLI11 says only that one is
+    // required, so name the word and the commands here.
+    const std::string first = argc > 1 ? argv[1] : "";
+    const std::vector<CLI::App*> commands = app.get_subcommands({});
+    const bool no_command = std::none_of(commands.begin(), commands.end(), [&](const CLI::App* c) { return c->get_name() == first; });
+    if (no_command)
+      env.err << "command line: expected a command: run, check, info or scene-reference"
+              << (first.empty() ? std::string() : ", not '" + first + "'") << " (millsim --help)\n";
+    else
+      env.err << "millsim: " << e.what() << " (millsim --help lists the commands)\n";
     return exit_invalid_input;
   }
 

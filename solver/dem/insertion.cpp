@@ -32,7 +32,7 @@ private:
   std::mt19937_64 engine_;
 };
 
-double draw_diameter(const scene::SizeComponent& c, Random& random)
+double draw_diameter(const scene::SizeComponent& c, Random& random, const scene::ResolvedScene& resolved)
 {
   if (c.diameter_max == c.diameter_min) return c.diameter_min;
   if (!c.gaussian) return c.diameter_min + random.uniform() * (c.diameter_max - c.diameter_min);
@@ -40,8 +40,11 @@ double draw_diameter(const scene::SizeComponent& c, Random& random)
     const double d = c.mean_diameter + c.std_diameter * random.normal();
     if (d >= c.diameter_min && d <= c.diameter_max) return d;
   }
-  throw InputError(InputIssue{"", 0, "particles.sizes." + c.name + ".mean_diameter", scene::format_value(c.mean_diameter),
-                              "expected a mean and standard deviation that leave some probability in [diameter_min, diameter_max]"});
+  // The mean defaults to the midpoint, which always leaves some: then the
+  // given one is the standard deviation.
+  const std::string component = "particles.sizes." + c.name + ".";
+  const std::string key = component + (resolved.has(component + "mean_diameter") ? "mean_diameter" : "std_diameter");
+  throw InputError(resolved.issue(key, "expected a mean and standard deviation that leave some probability in [diameter_min, diameter_max]"));
 }
 
 // Mean of d³ over a component, by Simpson's rule on its density (200
@@ -143,7 +146,7 @@ Insertion insert_particles(const scene::Scene& s, const MeshClearance* meshes)
     for (std::size_t k = 0; k < block.sizes.size(); ++k) {
       const long long n = k + 1 == block.sizes.size() ? *block.count - assigned
                                                       : std::llround(static_cast<double>(*block.count) * weight[k] / total_weight);
-      for (long long i = 0; i < n; ++i) diameters.push_back(draw_diameter(block.sizes[k], random));
+      for (long long i = 0; i < n; ++i) diameters.push_back(draw_diameter(block.sizes[k], random, s.resolved));
       assigned += n;
     }
   } else {
@@ -152,7 +155,7 @@ Insertion insert_particles(const scene::Scene& s, const MeshClearance* meshes)
       const double target = c.mass_fraction * *block.mass;
       double mass = 0;
       for (;;) {
-        const double d = draw_diameter(c, random);
+        const double d = draw_diameter(c, random, s.resolved);
         if (mass + 0.5 * sphere_mass(d) > target) break;
         diameters.push_back(d);
         mass += sphere_mass(d);
@@ -165,11 +168,9 @@ Insertion insert_particles(const scene::Scene& s, const MeshClearance* meshes)
   std::vector<Vector3> sites = lattice_sites(s, site_radius, meshes);
   if (diameters.size() > sites.size()) {
     const std::string key = block.count ? "particles.count" : "particles.mass";
-    const auto& entry = s.resolved.values.at(key);
-    throw InputError(InputIssue{entry.file, entry.line, key, scene::format_value(entry.value),
-                                "expected at most " + std::to_string(sites.size()) + " spheres (" + std::to_string(diameters.size()) +
+    throw InputError(s.resolved.issue(key, "expected at most " + std::to_string(sites.size()) + " spheres (" + std::to_string(diameters.size()) +
                                     " asked for): that many lattice sites of diameter " + scene::format_value(2 * site_radius) +
-                                    " m fit in particles.region clear of the walls"});
+                                    " m fit in particles.region clear of the walls"));
   }
   // Fisher–Yates over the sites with our own index draw (reproducible).
   for (std::size_t i = sites.size(); i > 1; --i) std::swap(sites[i - 1], sites[random.below(i)]);

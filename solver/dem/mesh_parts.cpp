@@ -2,6 +2,7 @@
 
 #include "geometry/stl_file.hpp"
 #include "kernels/laws/triangle_distance.hpp"
+#include "kernels/mesh_contact.hpp"
 #include "solver/errors.hpp"
 
 #include <Eigen/Geometry>
@@ -36,11 +37,18 @@ MeshParts build_mesh_parts(const scene::Scene& scene)
   if (scene.mill) {
     const scene::MillSettings& m = *scene.mill;
     const geometry::Hig5Dimensions d = hig5_dimensions(m);
+    // 1e7 triangles would take gigabytes (the host meshes, the mesh kernel's
+    // rows and bins): more is a unit mistake, not a mill (the full HIG5 at
+    // 1 cm has 18 528).
+    const double triangles = geometry::hig5_triangle_bound(d);
+    if (triangles > 1e7)
+      throw InputError(scene.resolved.issue("mill.element_size", "expected at most 1e7 triangles on the mill's surfaces, not about " +
+                                                                     scene::format_value(triangles) + " (check the units: m)"));
     geometry::Hig5Mill mill;
     try {
       mill = geometry::make_hig5_mill(d);
     } catch (const std::invalid_argument& e) {
-      throw InputError(InputIssue{scene.resolved.file, 0, "mill", "", e.what()});
+      throw InputError(scene.resolved.issue("mill", e.what()));
     }
     scene::PartRotation still = m.agitator;
     still.speed_rpm = 0;
@@ -56,9 +64,15 @@ MeshParts build_mesh_parts(const scene::Scene& scene)
     try {
       result.parts.push_back({geometry::read_stl(w.file, w.scale, w.name), w.material, w.rotation});
     } catch (const geometry::MeshFileError& e) {
-      throw InputError(InputIssue{scene.resolved.file, 0, "mesh_walls." + w.name + ".file", w.file, e.what()});
+      throw InputError(scene.resolved.issue("mesh_walls." + w.name + ".file", e.what()));
     }
   }
+  // The mesh kernel keeps one torque per part in its reduction, for a fixed
+  // number of parts (kernels/mesh_contact.hpp).
+  if (result.parts.size() > static_cast<std::size_t>(max_mesh_parts))
+    throw InputError(scene.resolved.issue(scene.mesh_walls.empty() ? "mill.disc_count" : "mesh_walls",
+                                          "expected at most " + std::to_string(max_mesh_parts) + " mesh parts in all (the mill counts " +
+                                              "casing, shaft and each disc), not " + std::to_string(result.parts.size())));
   return result;
 }
 

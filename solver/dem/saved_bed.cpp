@@ -15,9 +15,7 @@ namespace {
 // A problem with the run that particles.restart_from names.
 InputError restart_error(const scene::Scene& s, const std::string& problem)
 {
-  const std::string key = "particles.restart_from";
-  const auto& entry = s.resolved.values.at(key);
-  return InputError(InputIssue{entry.file, entry.line, key, scene::format_value(entry.value), problem});
+  return InputError(s.resolved.issue("particles.restart_from", problem));
 }
 
 }  // namespace

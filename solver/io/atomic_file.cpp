@@ -48,10 +48,12 @@ void write_atomically(const fs::path& target, const std::function<void(const fs:
 void write_text_atomically(const fs::path& target, const std::string& text)
 {
   write_atomically(target, [&](const fs::path& temporary) {
+    errno = 0;
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
     out << text;
     out.close();
-    if (!out) throw std::runtime_error("cannot write " + temporary.string());
+    if (!out) throw std::runtime_error("cannot write " + target.string() + " (through " + temporary.filename().string() + "): " +
+                                       (errno ? std::strerror(errno) : "the stream failed"));
   });
 }
 

@@ -25,6 +25,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <regex>
 #ifdef __GLIBC__
 #include <malloc.h>
 #endif
@@ -49,7 +50,17 @@ void prepare_directory(const fs::path& directory)
     for (const auto& name : names)
       if (file.rfind("." + name + ".tmp.", 0) == 0) fs::remove(entry.path());
   }
-  fs::remove_all(directory / "frames");
+  // The frames: frame_NNNNNN.h5 and their temporaries; files of the user's
+  // own in frames/ stay, and so does the folder then.
+  const fs::path frames = directory / "frames";
+  static const std::regex frame_file(R"(\.?frame_[0-9]+\.h5(\.tmp\.[0-9]+)?)");
+  if (fs::is_directory(frames)) {
+    std::vector<fs::path> stale;  // listed first, removed after: no removal while the folder is read
+    for (const auto& entry : fs::directory_iterator(frames))
+      if (std::regex_match(entry.path().filename().string(), frame_file)) stale.push_back(entry.path());
+    for (const auto& file : stale) fs::remove(file);
+    if (fs::is_empty(frames)) fs::remove(frames);
+  }
 }
 
 std::string utc_now()
@@ -146,6 +157,7 @@ public:
           if (power_->window_open(0.0)) power_->set_energy_at_start(media_energy());
         }
       }
+      refuse_initial_speeds();
       prepare_directory(options_.output_directory);
       io::write_text_atomically(options_.output_directory / "scene.toml", scene::resolved_scene_toml(scene_.resolved, millsim_version()));
       results_.emplace(options_.output_directory, millsim_version());
@@ -316,6 +328,25 @@ private:
   {
     const ParticleTotals e = particle_totals(world_.particles, scene_.gravity);
     return e.translational_kinetic_energy + e.rotational_kinetic_energy + e.potential_energy + (fluid_ ? fluid_->kinetic_energy() : 0.0);
+  }
+
+  // The state at t = 0 is input (particles.velocity_spread, a saved bed,
+  // fluid.initial_velocity): a speed that the checks of every step would stop
+  // is refused before anything is written, not reported as step 0 failing.
+  void refuse_initial_speeds() const
+  {
+    const std::string expected = "expected above every speed at t = 0, and ";
+    const int fast = first_particle_faster_than(world_.particles, scene_.max_speed);
+    if (fast >= 0)
+      throw InputError(scene_.resolved.issue("simulation.max_speed", expected + "particle " +
+                                                                         std::to_string(coupling::particle_id_at(world_.particles, fast)) +
+                                                                         " starts faster (particles.velocity_spread or the saved bed)"));
+    if (!fluid_) return;
+    try {
+      fluid_->check_speed(0, 0.0, scene_.max_speed);
+    } catch (const SimulationError& e) {
+      throw InputError(scene_.resolved.issue("simulation.max_speed", expected + e.entity() + " starts faster (fluid.initial_velocity)"));
+    }
   }
 
   void check_state(long long step)

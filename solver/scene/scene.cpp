@@ -18,6 +18,15 @@ std::int64_t ResolvedScene::integer(const std::string& path) const { return std:
 const std::string& ResolvedScene::text(const std::string& path) const { return std::get<std::string>(values.at(path).value); }
 Vector3 ResolvedScene::vector3(const std::string& path) const { return std::get<Vector3>(values.at(path).value); }
 
+InputIssue ResolvedScene::issue(const std::string& path, std::string problem) const
+{
+  const auto it = values.find(path);
+  if (it != values.end())
+    return {it->second.file == "default" ? file : it->second.file, it->second.line, path, format_value(it->second.value), std::move(problem)};
+  const bool table = std::any_of(sections.begin(), sections.end(), [&](const std::string& s) { return s == path || s.rfind(path + ".", 0) == 0; });
+  return {file, 0, path, table ? "{table}" : "", std::move(problem)};
+}
+
 std::vector<std::string> ResolvedScene::table_names(const std::string& section) const
 {
   std::vector<std::string> names;
@@ -189,6 +198,13 @@ private:
       if (m.disc_count > 1 && !(m.disc_thickness < m.disc_spacing)) issues_.fail("mill.disc_thickness", "expected less than mill.disc_spacing");
       if (!(m.bottom_clearance + (m.disc_count - 1) * m.disc_spacing + m.disc_thickness < m.chamber_height))
         issues_.fail("mill.chamber_height", "expected above the top disc (bottom_clearance + (disc_count − 1)·disc_spacing + disc_thickness)");
+      // Each patch is a circle centred halfway between shaft and casing, in
+      // the floor (inlet) and the lid (outlet): it must fit in that annulus.
+      const double annulus = 0.5 * (m.chamber_diameter - m.shaft_diameter);
+      for (const char* patch : {"mill.inlet_diameter", "mill.outlet_diameter"})
+        if (!(r.real(patch) <= annulus))
+          issues_.fail(patch, "expected at most (chamber_diameter − shaft_diameter)/2 = " + format_value(annulus) +
+                                  " m: the patch is centred halfway between shaft and casing and must fit between them");
       latest_ramp_end = std::max(latest_ramp_end, m.agitator.start_time + m.agitator.ramp_time);
       scene_.mill = m;
     }

@@ -3,6 +3,7 @@
 // every value checked) and the typed view of it that the solver uses.
 
 #include "scene_schema.hpp"
+#include "solver/errors.hpp"
 
 #include <map>
 #include <optional>
@@ -28,6 +29,10 @@ struct ResolvedScene {
   std::int64_t integer(const std::string& path) const;
   const std::string& text(const std::string& path) const;
   Vector3 vector3(const std::string& path) const;
+  // The problem with the value at `path`, named with the file and line it
+  // came from (a default: the scene file); a table the scene has is shown as
+  // {table}, and a path with neither value nor table as missing.
+  InputIssue issue(const std::string& path, std::string problem) const;
   // Names of the user-named tables under a section with named children.
   std::vector<std::string> table_names(const std::string& section) const;
 };

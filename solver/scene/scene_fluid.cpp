@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
 
 namespace millsim::scene {
 
@@ -33,9 +34,20 @@ void fill_mill(const ResolvedScene& r, const MillSettings& m, FluidSettings& f, 
   if (chamber / std::pow(f.node_spacing, 3) > 2e7)
     issues.fail("fluid.node_spacing", "expected at most 2e7 nodes in the chamber, not " +
                                           format_value(chamber / std::pow(f.node_spacing, 3)) + " (check the units: m)");
-  if (!(f.node_spacing < 0.5 * (m.chamber_diameter - m.disc_diameter)))
+  const bool spacing_fits = f.node_spacing < 0.5 * (m.chamber_diameter - m.disc_diameter);
+  if (!spacing_fits)
     issues.fail("fluid.node_spacing", "expected less than the gap between the discs and the casing (" +
                                           format_value(0.5 * (m.chamber_diameter - m.disc_diameter)) + " m)");
+  // The flow goes through the chamber's nodes within the inlet and outlet
+  // circles (revolved_chamber.cpp): on the floor and the lid the rings are at
+  // most a spacing apart, and their nodes a spacing along them, jittered by a
+  // fifth, so a circle of diameter 2·node_spacing always holds one; a
+  // narrower one may hold none and carry no flow. (Not asked of a spacing
+  // already refused: the spacing is the mistake then.)
+  for (const auto& [patch, used] : {std::pair{"mill.inlet_diameter", f.inflow_rate > 0}, std::pair{"mill.outlet_diameter", true}})
+    if (spacing_fits && used && !(r.real(patch) >= 2 * f.node_spacing))
+      issues.fail(patch, "expected at least 2·fluid.node_spacing = " + format_value(2 * f.node_spacing) +
+                             " m: a narrower patch may hold no fluid node to carry the flow");
   const double rim = m.agitator.speed_rpm * 2 * pi / 60 * m.disc_diameter / 2;
   const double plug = f.inflow_rate / (pi / 4 * m.inlet_diameter * m.inlet_diameter);
   f.speed_scale = std::max(rim, plug);
@@ -82,10 +94,13 @@ FluidSettings fluid_settings(const ResolvedScene& r, const std::optional<Box>& d
   f.inflow_rate = 0;
   // What the fluid cannot meet yet: each comes with a later issue.
   if (r.sections.count("particles"))
-    issues.missing("particles", "expected no [particles] with [fluid]: the coupling of beads and fluid is not built yet");
+    issues.fail("particles", "expected no [particles] with [fluid]: the coupling of beads and fluid is not built yet");
   for (const char* walls : {"mesh_walls", "plane_walls", "cylinder_walls"})
     if (!r.table_names(walls).empty())
-      issues.missing(walls, std::string("expected no [") + walls + ".NAME] with [fluid]: the fluid's walls are the faces of [domain] or the mill");
+      issues.fail(walls, std::string("expected no [") + walls + ".NAME] with [fluid]: the fluid's walls are the faces of [domain] or the mill");
+  if (set_in_scene(r, "domain.wall_material"))
+    issues.fail("domain.wall_material", "expected no domain.wall_material with [fluid]: the domain's faces are the fluid's walls, "
+                                        "with fluid.wall_condition, and no particle meets them");
   if (mill) {
     fill_mill(r, *mill, f, issues);
     return f;

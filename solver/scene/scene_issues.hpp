@@ -16,16 +16,7 @@ public:
   explicit SceneIssues(const ResolvedScene& scene) : scene_(scene) {}
 
   // The value at `path` is wrong (or, when the scene has none, missing).
-  void fail(const std::string& path, std::string problem)
-  {
-    const auto it = scene_.values.find(path);
-    if (it == scene_.values.end()) {
-      missing(path, std::move(problem));
-      return;
-    }
-    const std::string file = it->second.file == "default" ? scene_.file : it->second.file;
-    issues_.push_back({file, it->second.line, path, format_value(it->second.value), std::move(problem)});
-  }
+  void fail(const std::string& path, std::string problem) { issues_.push_back(scene_.issue(path, std::move(problem))); }
   // Nothing at `path` (a key or a table) where something is needed.
   void missing(const std::string& path, std::string problem)
   {

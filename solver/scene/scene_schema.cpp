@@ -181,10 +181,11 @@ const std::vector<KeySpec>& scene_keys()
               "failure stops the run with exit 3. The state is also scanned before every output."),
       real("simulation.max_speed", "m/s", 100.0, positive(),
            "A particle faster than this is taken as a diverging integration (runaway kinetic energy) and stops the "
-           "run with exit 3."),
+           "run with exit 3. A particle or fluid node that starts faster (at t = 0) is refused as input (exit 2)."),
       real("output.interval", "s", 0.01, positive(),
            "Simulated time between outputs (a frame in results.h5/xdmf and a row in timeseries.csv). The "
-           "first output is at t = 0, the last at the end of the run. Must be at least the time step."),
+           "first output is at t = 0, the last at the end of the run. Must be at least the time step; rounded to the "
+           "nearest whole number of time steps."),
       real("output.progress_interval", "s", 5.0, positive(),
            "Wall-clock seconds between progress lines when stderr is not a terminal (a terminal gets a "
            "line redrawn several times a second)."),
@@ -223,10 +224,10 @@ const std::vector<KeySpec>& scene_keys()
       optional_real("pairs.*.rolling_friction", "-", non_negative(), "μ_r of the pair (paper: 0.01 bead–steel)."),
       optional_real("pairs.*.damping_ratio", "-", {0, 1, true, false}, "ζ_n of the pair."),
       required_vector3("plane_walls.*.point", "m", "A point of the plane."),
-      required_vector3("plane_walls.*.normal", "-", "Normal pointing to the side the particles are on (need not be unit length)."),
+      required_vector3("plane_walls.*.normal", "-", "Normal pointing to the side the particles are on (non-zero; need not be unit length)."),
       required_string("plane_walls.*.material", "Name of a table in [materials]."),
       required_vector3("cylinder_walls.*.point", "m", "A point of the axis."),
-      vector3("cylinder_walls.*.axis", "-", {0, 0, 1}, "Direction of the axis (need not be unit length)."),
+      vector3("cylinder_walls.*.axis", "-", {0, 0, 1}, "Direction of the axis (non-zero; need not be unit length)."),
       required_real("cylinder_walls.*.radius", "m", positive(), "Radius of the cylinder surface."),
       boolean("cylinder_walls.*.media_inside", true, "true: the particles are inside (a casing); false: outside (a shaft)."),
       required_string("cylinder_walls.*.material", "Name of a table in [materials]."),
@@ -237,15 +238,19 @@ const std::vector<KeySpec>& scene_keys()
       real("mill.shaft_diameter", "m", 0.040, positive(), "Shaft diameter (assumed)."),
       real("mill.disc_diameter", "m", 0.120, positive(), "Diameter of every disc (assumed)."),
       real("mill.disc_thickness", "m", 0.010, positive(), "Thickness of every disc (assumed)."),
-      integer("mill.disc_count", "-", 9, closed(1, 30), "Discs on the shaft, the bottom one included (paper: 9)."),
+      integer("mill.disc_count", "-", 9, closed(1, 30), "Discs on the shaft, the bottom one included (paper: 9). With [mesh_walls] at most 32 parts in all: "
+              "casing, shaft, the discs and each STL part."),
       real("mill.disc_spacing", "m", 0.039, positive(), "From one disc's bottom face to the next one's (assumed)."),
       real("mill.bottom_clearance", "m", 0.020, positive(), "From the floor to the bottom disc's bottom face (assumed)."),
       real("mill.element_size", "m", 0.01, positive(),
-           "Largest triangle edge along the surfaces (about); the circumference gets 2π·R/element_size segments."),
+           "Largest triangle edge along the surfaces (about); the circumference gets 2π·R/element_size segments. At "
+           "most 1e7 triangles in all (the full HIG5 at 1 cm has 18 528)."),
       real("mill.inlet_diameter", "m", 0.02, positive(),
            "Circular inlet in the floor, halfway between shaft and casing (assumed); its triangles are marked "
-           "patch 1 in the casing's `patch` cell field (for the fluid)."),
-      real("mill.outlet_diameter", "m", 0.02, positive(), "Circular outlet in the lid, opposite the inlet (assumed); patch 2."),
+           "patch 1 in the casing's `patch` cell field (for the fluid). At most (chamber_diameter − shaft_diameter)/2; with a "
+           "fluid and an inflow at least 2·fluid.node_spacing, so that the patch holds fluid nodes."),
+      real("mill.outlet_diameter", "m", 0.02, positive(), "Circular outlet in the lid, opposite the inlet (assumed); patch 2. At most "
+           "(chamber_diameter − shaft_diameter)/2; with a fluid at least 2·fluid.node_spacing."),
       real("mill.speed_rpm", "rpm", 0.0, non_negative(), "Final speed of the shaft and discs (paper: 300, 450, 600 rpm water; 550 rpm slurry)."),
       real("mill.ramp_time", "s", 0.5, non_negative(), "Duration of the linear ramp from rest to speed_rpm (paper: 0.5 s)."),
       real("mill.start_time", "s", 0.0, non_negative(), "Time at which the ramp begins (e.g. after the media have settled)."),
@@ -253,7 +258,7 @@ const std::vector<KeySpec>& scene_keys()
       real("mesh_walls.*.scale", "-", 1.0, positive(), "Factor from the file's units to m (0.001 for a file in millimetres)."),
       required_string("mesh_walls.*.material", "Name of a table in [materials]."),
       vector3("mesh_walls.*.axis_point", "m", {0, 0, 0}, "A point of the rotation axis."),
-      vector3("mesh_walls.*.axis", "-", {0, 0, 1}, "Direction of the rotation axis (right-handed; need not be unit length)."),
+      vector3("mesh_walls.*.axis", "-", {0, 0, 1}, "Direction of the rotation axis (right-handed, non-zero; need not be unit length)."),
       real("mesh_walls.*.speed_rpm", "rpm", 0.0, non_negative(), "Final speed of the part (paper: 300, 450, 600 rpm water; 550 rpm slurry)."),
       real("mesh_walls.*.ramp_time", "s", 0.5, non_negative(), "Duration of the linear ramp from rest to speed_rpm (paper: 0.5 s)."),
       real("mesh_walls.*.start_time", "s", 0.0, non_negative(), "Time at which the ramp begins (e.g. after the media have settled)."),
@@ -266,7 +271,8 @@ const std::vector<KeySpec>& scene_keys()
       optional_string("particles.restart_from",
                       "An earlier run directory (relative to the scene file's folder, or absolute): the particles start from its "
                       "last complete frame (position, velocity, spin, diameter, material by name) instead of being inserted, "
-                      "e.g. a bed settled once and stirred at several speeds. count, mass and region are then not used, "
+                      "e.g. a bed settled once and stirred at several speeds. count, mass and region are then not used (a region "
+                      "given is still checked, so the scene stays valid without restart_from), "
                       "sizes must cover the saved diameters, initial_size_ratio must be 1. The run's time starts at 0 with "
                       "every part at its angle 0, and the contacts' tangential springs start from zero."),
       optional_integer("particles.count", "-", closed(1, 1e8), "Number of spheres. Give this or mass."),
@@ -307,10 +313,11 @@ const std::vector<KeySpec>& scene_keys()
       optional_vector3("fluid.lower", "m", "Lower corner of the fluid at t = 0 (inside the domain); required without [mill], not with it."),
       optional_vector3("fluid.upper", "m",
                        "Upper corner of the fluid at t = 0; each side at least one node_spacing long; required without [mill], not with it."),
-      vector3("fluid.initial_velocity", "m/s", {0, 0, 0}, "Velocity every node starts with."),
+      vector3("fluid.initial_velocity", "m/s", {0, 0, 0}, "Velocity every node starts with. Not with [mill]."),
       choice("fluid.wall_condition", {"no_slip", "slip"},
              "At the faces of [domain]: no_slip (the fluid sticks) or slip (free slip: no flow through the face, no "
-             "friction along it, e.g. a symmetry plane). A node that reaches a face takes its condition."),
+             "friction along it, e.g. a symmetry plane). A node that reaches a face takes its condition. Not with [mill] "
+             "(no slip on every wall)."),
       real("fluid.courant", "-", 0.2, {0, 1, false, true},
            "Without particles and without simulation.time_step: time step = courant·node_spacing/U, with U the larger "
            "of |initial_velocity| and the free-fall speed √(2·|g|·H) over the fluid's height H; in a mill, the larger of "
@@ -320,19 +327,20 @@ const std::vector<KeySpec>& scene_keys()
       real("fluid.smoothing", "-", 0.3, {0, 1, true, true},
            "Laplacian smoothing between remeshes (the paper's ALE mesh motion): after each step every interior node "
            "moves this fraction of the way to the mean of its neighbours, its velocity and pressure interpolated there "
-           "(0: purely Lagrangian)."),
+           "(0: purely Lagrangian). Not with [mill] (fixed nodes)."),
       real("fluid.free_surface_distance", "-", 0.5, {0, 2, true, true},
            "How p = 0 holds on the free surface. 0: held at the free-surface nodes, which then have no continuity "
            "equation (the surface layer loses volume). Above 0: weakly, with every node's continuity equation kept: "
            "the step's pressure increment falls linearly to zero this many face sizes beyond the surface nodes "
-           "(see docs/pfem.md)."),
+           "(see docs/pfem.md). Not with [mill] (a full chamber)."),
       boolean("fluid.volume_correction", false,
               "Hold the fluid's volume at its initial value by a global correction of the free surface's normal velocity "
               "(one value for the whole surface each step, relaxing the drift over 10 steps; see docs/pfem.md). The volume "
-              "it adds is reported (summary.json fluid.volume_correction_m3)."),
+              "it adds is reported (summary.json fluid.volume_correction_m3). Not with [mill] (a full chamber)."),
       boolean("fluid.eulerian", false,
               "Fix every node in place (Eulerian, with the convective term) instead of moving them with the fluid "
-              "(Lagrangian): for a chamber that runs full, with inflow and outflow."),
+              "(Lagrangian): for a box that runs full, with inflow and outflow. Not with [mill], whose fluid is always on "
+              "fixed nodes."),
       optional_choice("fluid.inflow.face", {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"},
                       "The domain face the fluid enters through; required without [mill], not with it (the mill's inlet patch)."),
       required_real("fluid.inflow.rate", "m³/s", positive(), "Volumetric inflow rate (paper Sec. 3.4: 0.24 m³/h = 6.667e-5 m³/s)."),

@@ -115,13 +115,16 @@ std::string scene_reference_markdown()
       continue;
     }
     const bool is_named_child = section.path.find('*') != std::string::npos;
-    if (!is_named_child) out << "\n## [" << title << "]\n\n" << presence_text(section) << ". " << section.description << "\n";
+    if (!is_named_child)
+      out << "\n## [" << title << "]\n\n" << presence_text(section) << ". " << section.description << "\n";
+    else  // its keys follow the parent's paragraph: what one such table is
+      out << "\n" << section.description << "\n";
     out << "\n| key | type | unit | default | allowed | description |\n|---|---|---|---|---|---|\n";
     for (const auto& key : scene_keys()) {
       if (parent_of(key.path) != section.path) continue;
       const std::string allowed = key.kind == ValueKind::Real || key.kind == ValueKind::Integer
                                       ? key.bounds.describe(key.kind == ValueKind::Integer)
-                                      : key.kind == ValueKind::Vector3 ? "finite"
+                                      : key.kind == ValueKind::Vector3 ? "finite components"
                                       : key.kind == ValueKind::Choice  ? choice_list(key)
                                                                        : "any";
       out << "| `" << last_segment(key.path) << "` | " << kind_name(key.kind) << " | " << key.unit << " | "

@@ -11,7 +11,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <limits>
+#include <map>
 #include <sstream>
 
 namespace millsim::scene {
@@ -21,6 +24,12 @@ namespace {
 using Toml = toml::basic_value<toml::discard_comments, std::map, std::vector>;
 
 std::string join(const std::string& prefix, const std::string& name) { return prefix.empty() ? name : prefix + "." + name; }
+
+bool is_plain_name(const std::string& name)
+{
+  return !name.empty() &&
+         std::all_of(name.begin(), name.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'; });
+}
 
 std::string parent_of(const std::string& path)
 {
@@ -96,7 +105,13 @@ private:
     const SectionSpec* here = find_section(schema);
     for (const auto& [name, value] : table.as_table()) {
       const std::string path = join(concrete, name);
-      const std::string schema_path = join(schema, here && here->named_children ? std::string("*") : name);
+      const bool named = here && here->named_children;
+      const std::string schema_path = join(schema, named ? std::string("*") : name);
+      // A dot in a NAME ([materials."a.b"]) would split its dotted key paths.
+      if (named && !is_plain_name(name)) {
+        report(path, value, "expected a NAME of letters, digits, '_' and '-' (it becomes part of dotted key paths)");
+        continue;
+      }
       if (find_section(schema_path) != nullptr) {
         if (!value.is_table()) {
           report(path, value, "expected a table [" + (here && here->named_children ? concrete + ".NAME" : path) + "]");
@@ -131,12 +146,18 @@ private:
       case ValueKind::Real: {
         if (!v.is_floating() && !v.is_integer()) return bad();
         const double x = v.is_floating() ? v.as_floating() : static_cast<double>(v.as_integer());
+        // The TOML reader clamps what a double cannot hold (1e400) to its largest.
+        if (std::abs(x) == std::numeric_limits<double>::max())
+          return report(path, v, "out of the range of a double (at most 1.8e308): " + key.expected());
         if (!std::isfinite(x) || !key.bounds.contains(x)) return bad();
         return store(x);
       }
       case ValueKind::Integer: {
         if (!v.is_integer()) return bad();
         const auto n = static_cast<std::int64_t>(v.as_integer());
+        // ... and an integer beyond 64 bits to the limit.
+        if (n == std::numeric_limits<std::int64_t>::max() || n == std::numeric_limits<std::int64_t>::min())
+          return report(path, v, "out of the range of a 64-bit integer: " + key.expected());
         if (!key.bounds.contains(static_cast<double>(n))) return bad();
         return store(n);
       }
@@ -224,9 +245,9 @@ void apply_override(Toml& root, const std::string& assignment, std::set<std::str
 {
   const auto eq = assignment.find('=');
   const std::string path = eq == std::string::npos ? assignment : assignment.substr(0, eq);
-  if (eq == std::string::npos || !is_key_path(path))
-    throw InputError(InputIssue{"--set", 0, path.empty() ? assignment : path, assignment,
-                                "expected KEY.PATH=VALUE with a dotted key path, e.g. simulation.time_step=1e-5"});
+  const std::string form = "expected KEY.PATH=VALUE with a dotted key path, e.g. simulation.time_step=1e-5";
+  if (!is_key_path(path)) throw InputError(InputIssue{"--set", 0, "", "", form + ", not '" + assignment + "'"});
+  if (eq == std::string::npos) throw InputError(InputIssue{"--set", 0, path, "", form});
   const std::string text = assignment.substr(eq + 1);
   Toml value;
   try {
@@ -254,6 +275,15 @@ void apply_override(Toml& root, const std::string& assignment, std::set<std::str
   }
   table->as_table()[names.back()] = value;
   from_set.insert(path);
+  // Of two keys that exclude each other, the one --set gives replaces the
+  // file's other (--set simulation.time_step=1e-5 on a scene with
+  // time_step_factor switches it over); both from --set stay an error.
+  static const std::map<std::string, std::string> excludes{{"simulation.time_step", "time_step_factor"},
+                                                          {"simulation.time_step_factor", "time_step"},
+                                                          {"particles.count", "mass"},
+                                                          {"particles.mass", "count"}};
+  const auto other = excludes.find(path);
+  if (other != excludes.end() && !from_set.count(join(walked, other->second))) table->as_table().erase(other->second);
 }
 
 std::string first_line(const std::string& text)
@@ -266,6 +296,10 @@ std::string first_line(const std::string& text)
 
 ResolvedScene resolve_scene(const std::string& file, const std::vector<std::string>& overrides)
 {
+  // A directory opens as a stream but reads as nothing TOML can parse.
+  std::error_code kind_error;
+  if (std::filesystem::is_directory(file, kind_error))
+    throw InputError(InputIssue{file, 0, "", "", "expected a readable TOML scene file; it is a directory"});
   std::ifstream stream(file, std::ios::binary);
   if (!stream)
     throw InputError(InputIssue{file, 0, "", "", "expected a readable TOML scene file; it cannot be opened"});

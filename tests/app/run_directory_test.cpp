@@ -43,17 +43,15 @@ TEST(RunDirectory, DemoWritesEveryOutput)
   EXPECT_EQ(run_millsim({"check", (dir / "scene.toml").string()}).exit_code, 0);
 }
 
-TEST(RunDirectory, NumericalFailureExitsThreeAndKeepsTheLastCompleteOutput)
+// One bead in a large empty box, at `velocity` (m/s) with `gravity` (m/s²)
+// along x; runaway detection scans every step against 100 m/s.
+std::string one_bead_scene(double velocity, double gravity)
 {
-  const auto dir = scratch_directory("failure");
-  // A bead launched at 1000 m/s, ten times simulation.max_speed: the
-  // runaway detector (scanning every step, check_interval = 1) stops the run
-  // at step 1, after the output at t = 0 was written.
-  const auto scene = write_text(dir / "runaway.toml", R"(
+  return R"(
 [simulation]
 end_time = 1e-3
 time_step = 1e-6
-gravity = [0.0, 0.0, 0.0]
+gravity = [)" + std::to_string(gravity) + R"(, 0.0, 0.0]
 check_interval = 1
 max_speed = 100.0
 [output]
@@ -66,14 +64,23 @@ density = 3900.0
 [particles]
 material = "bead"
 count = 1
-initial_velocity = [1000.0, 0.0, 0.0]
+initial_velocity = [)" + std::to_string(velocity) + R"(, 0.0, 0.0]
 [particles.region]
 lower = [0.0, 0.0, 0.0]
 upper = [0.002, 0.002, 0.002]
 [particles.sizes.beads]
 diameter_min = 2e-3
 diameter_max = 2e-3
-)");
+)";
+}
+
+TEST(RunDirectory, NumericalFailureExitsThreeAndKeepsTheLastCompleteOutput)
+{
+  const auto dir = scratch_directory("failure");
+  // Launched at 1 m/s and pushed at 2e8 m/s²: 201 m/s after the first step,
+  // twice simulation.max_speed, so the runaway detector stops the run at
+  // step 1, after the output at t = 0 was written.
+  const auto scene = write_text(dir / "runaway.toml", one_bead_scene(1.0, 2e8));
   const ProcessResult r = run_millsim({"run", scene.string(), "--out", (dir / "run").string(), "--quiet"});
   EXPECT_EQ(r.exit_code, 3) << r.err;
   EXPECT_NE(r.err.find("numerical failure at step 1, t = 1e-06 s, particle 0: runaway kinetic energy"), std::string::npos) << r.err;
@@ -87,6 +94,19 @@ diameter_max = 2e-3
   const auto x = io::read_real_dataset(results.id(), "frames/000000/particles/position");
   ASSERT_EQ(x.size(), 3u);
   EXPECT_DOUBLE_EQ(x[0], 0.001);  // the lattice site: one radius from the region's corner (+0.1% clearance)
+}
+
+// A bead that starts at ten times simulation.max_speed is the scene's
+// mistake: refused as input, before any output of the bad state.
+TEST(RunDirectory, AnInitialSpeedAboveTheLimitIsRefusedBeforeAnyOutput)
+{
+  const auto dir = scratch_directory("fast_start");
+  const auto scene = write_text(dir / "fast.toml", one_bead_scene(1000.0, 0.0));
+  const ProcessResult r = run_millsim({"run", scene.string(), "--out", (dir / "run").string(), "--quiet"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("simulation.max_speed = 100.0: expected above every speed at t = 0, and particle 0 starts faster"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir / "run")) << "nothing is written";
 }
 
 TEST(RunDirectory, AForcedTooLargeTimeStepIsStoppedByTheOverlapDetector)
@@ -128,9 +148,11 @@ TEST(RunDirectory, ARerunReplacesTheEarlierRunsFrames)
 {
   const auto dir = scratch_directory("rerun") / "run";
   ASSERT_EQ(run_millsim({"run", ballistic_scene().string(), "--out", dir.string(), "--quiet"}).exit_code, 0);
+  write_text(dir / "frames" / "notes.txt", "the user's own file");
   ASSERT_EQ(run_millsim({"run", ballistic_scene().string(), "--out", dir.string(), "--quiet", "--set", "simulation.end_time=0.05"}).exit_code, 0);
-  const auto frames = std::distance(fs::directory_iterator(dir / "frames"), fs::directory_iterator());
-  EXPECT_EQ(frames, 6) << "t = 0 to 0.05 s every 0.01 s; none left from the longer run";
+  const auto files = std::distance(fs::directory_iterator(dir / "frames"), fs::directory_iterator());
+  EXPECT_EQ(files, 7) << "t = 0 to 0.05 s every 0.01 s, none left from the longer run, and the user's file";
+  EXPECT_TRUE(fs::exists(dir / "frames" / "notes.txt")) << "only millsim's own frames are removed";
 }
 
 }  // namespace

@@ -95,5 +95,21 @@ TEST(Hig5Mill, RefusesPartsThatDoNotFit)
   EXPECT_THROW(make_hig5_mill(d), std::invalid_argument);
 }
 
+// The bound that refuses a mesh before it is built (scene validation) must
+// never be below what the generator makes, and it should be close (each
+// ring's centre fan makes one triangle per segment where the bound counts
+// two: 10% of a 2 cm mesh, less the finer it is; a quarter is the bound on
+// "close" that still tells a count of the wrong parts).
+TEST(Hig5Mill, TriangleBoundIsAtLeastTheCountAndClose)
+{
+  for (const double size : {0.02, 0.01, 0.005, 0.0025}) {
+    Hig5Dimensions d;
+    d.element_size = size;
+    const double made = static_cast<double>(make_hig5_mill(d).triangle_count());
+    EXPECT_GE(hig5_triangle_bound(d), made) << size;
+    EXPECT_LT(hig5_triangle_bound(d), 1.25 * made) << size;
+  }
+}
+
 }  // namespace
 }  // namespace millsim::geometry

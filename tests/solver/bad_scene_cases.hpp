@@ -106,6 +106,9 @@ inline std::vector<BadSceneCase> bad_scene_cases()
        "expected a finite number > 0 (s)", 3},
       {"VectorWithTwoComponents", edit("end_time = 1e-4\n", "end_time = 1e-4\ngravity = [0.0, -9.81]\n"), {}, "simulation.gravity",
        "expected an array of 3 finite numbers (m/s²)", 3},
+      {"NumberBeyondADouble", edit("end_time = 1e-4", "end_time = 1e400"), {}, "simulation.end_time", "out of the range of a double", 2},
+      {"IntegerBeyond64Bits", edit("end_time = 1e-4\n", "end_time = 1e-4\nseed = 99999999999999999999\n"), {}, "simulation.seed",
+       "out of the range of a 64-bit integer", 3},
       {"IntegerGivenAsFraction", edit("count = 8", "count = 8.5"), {}, "particles.count", "expected an integer in [1, 100000000]", 10},
       {"StringGivenAsNumber", edit("material = \"bead\"", "material = 5"), {}, "particles.material", "expected a string", 9},
       {"MissingRequiredKey", edit("end_time = 1e-4\n", ""), {}, "simulation.end_time", "expected a finite number > 0 (s)", 0},
@@ -152,6 +155,8 @@ inline std::vector<BadSceneCase> bad_scene_cases()
       {"OutputIntervalBelowTimeStep", valid_scene + "\n[output]\ninterval = 1e-7\n", {}, "output.interval", "expected at least the time step", 25},
       {"UnknownMaterial", edit("material = \"bead\"", "material = \"steel\""), {}, "particles.material",
        "expected the name of a [materials.NAME] table: bead", 9},
+      {"TableNameWithADot", valid_scene + "\n[materials.\"a.b\"]\ndensity = 2500.0\n", {}, "materials.a.b",
+       "expected a NAME of letters, digits, '_' and '-'", -1},
       {"MaterialThatIsNotATable", edit("[materials.bead]\ndensity = 3900.0\n", "[materials]\nbead = 5\n"), {}, "materials.bead",
        "expected a table [materials.NAME]", 6},
       {"UnknownWallMaterial", valid_scene + "\n[plane_walls.floor]\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\nmaterial = \"glass\"\n", {},
@@ -197,10 +202,27 @@ inline std::vector<BadSceneCase> bad_scene_cases()
        "fluid.node_spacing", "expected less than the gap between the discs and the casing", 15},
       {"MillFluidTimeStepAboveTheLimit", edit("end_time = 0.01\n", "end_time = 0.01\ntime_step = 0.008\n", valid_mill_fluid_scene), {},
        "simulation.time_step", "the discs' rim speed", 3},
+      // The patch circles sit halfway between the default shaft (0.04 m across)
+      // and casing (0.15 m): (0.15 − 0.04)/2 = 0.055 m across at most.
+      {"MillPatchWiderThanTheAnnulus", edit("ramp_time = 0.002\n", "ramp_time = 0.002\ninlet_diameter = 0.06\n", valid_mill_fluid_scene), {},
+       "mill.inlet_diameter", "must fit between them", 13},
+      {"MillPatchNarrowerThanTwoNodeSpacings", edit("ramp_time = 0.002\n", "ramp_time = 0.002\noutlet_diameter = 0.015\n", valid_mill_fluid_scene),
+       {}, "mill.outlet_diameter", "expected at least 2·fluid.node_spacing = 0.02 m", 13},
+      // 1 µm elements: some 1e12 triangles.
+      {"MillElementSizeInTheWrongUnit", edit("ramp_time = 0.002\n", "ramp_time = 0.002\nelement_size = 1e-6\n", valid_mill_fluid_scene), {},
+       "mill.element_size", "expected at most 1e7 triangles", 13},
+      {"FluidWithAWallMaterial", edit("upper = [0.01, 0.01, 0.02]\n", "upper = [0.01, 0.01, 0.02]\nwall_material = \"steel\"\n", valid_fluid_scene) +
+                                     "\n[materials.steel]\ndensity = 7800.0\n", {},
+       "domain.wall_material", "expected no domain.wall_material with [fluid]", 7},
+      {"FluidWithPlaneWalls", valid_fluid_scene +
+                                  "\n[materials.glass]\ndensity = 2500.0\n\n[plane_walls.floor]\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\n"
+                                  "material = \"glass\"\n", {},
+       "plane_walls", "plane_walls = {table}: expected no [plane_walls.NAME] with [fluid]", 0},
       {"TomlSyntaxError", edit("count = 8", "count = = 8"), {}, "", "expected valid TOML", 10},
       {"SetOutOfRange", valid_scene, {"simulation.time_step=0"}, "simulation.time_step", "expected a finite number > 0 (s)", 0, true},
       {"SetUnknownKey", valid_scene, {"simulation.timestep=1e-4"}, "simulation.timestep", "did you mean simulation.time_step?", 0, true},
       {"SetWithoutValue", valid_scene, {"simulation.time_step"}, "simulation.time_step", "expected KEY.PATH=VALUE", 0, true},
+      {"SetWithoutKey", valid_scene, {"=3"}, "", "expected KEY.PATH=VALUE with a dotted key path, e.g. simulation.time_step=1e-5, not '=3'", 0, true},
       {"SetBelowAValue", valid_scene, {"simulation.time_step.x=1"}, "simulation.time_step", "is a value, not a table", 0, true},
       // A table that only --set brings in is --set's, not the file's line 1.
       {"SetUnknownSection", valid_scene, {"simulaton.time_step=1e-4"}, "simulaton", "unknown key", 0, true},

@@ -4,6 +4,7 @@
 
 #include "bad_scene_cases.hpp"
 #include "solver/dem/insertion.hpp"
+#include "solver/dem/mesh_parts.hpp"
 #include "solver/errors.hpp"
 #include "solver/scene/scene.hpp"
 
@@ -28,12 +29,16 @@ fs::path write_scene(const std::string& name, const std::string& text)
   return file;
 }
 
-// What `millsim check` does: validate the scene, then plan the insertion
-// (which can still find that the particles do not fit).
+// What `millsim check` does: validate the scene, build its mesh parts, then
+// plan the insertion (which can still find that the particles do not fit).
 Scene validate(const std::string& file, const std::vector<std::string>& overrides = {})
 {
   Scene scene = load_scene(file, overrides);
-  if (scene.particles) dem::insert_particles(scene);
+  const dem::MeshParts meshes = dem::build_mesh_parts(scene);
+  if (scene.particles) {
+    const dem::MeshClearance clearance(meshes.parts);
+    dem::insert_particles(scene, meshes.parts.empty() ? nullptr : &clearance);
+  }
   return scene;
 }
 
