@@ -137,8 +137,10 @@ std::vector<double> FluidRun::row() const
           factorise_s_ + solve_s_,
           fluid_.inflow_rate(),
           fluid_.outflow_rate(),
-          pfem::viscous_dissipation(fluid_.nodes(), fluid_.mesh(), fluid_.fluid())};
+          viscous_power()};
 }
+
+double FluidRun::viscous_power() const { return pfem::viscous_dissipation(fluid_.nodes(), fluid_.mesh(), fluid_.fluid()); }
 
 io::PointSet FluidRun::snapshot() const
 {

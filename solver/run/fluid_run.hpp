@@ -31,6 +31,9 @@ public:
   double drive_torque() const { return drive_torque_; }
   double drive_power() const { return drive_power_; }
   double kinetic_energy() const { return kinetic_energy_; }  // J, after the last step
+  // The viscous dissipation ∫2μ·D:D dV of the current state (W): what the
+  // mesh resolves, without the stabilisation's own.
+  double viscous_power() const;
   // Throws SimulationError when a node is faster than max_speed (m/s).
   void check_speed(long long step, double time, double max_speed) const;
 

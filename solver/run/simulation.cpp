@@ -209,6 +209,17 @@ public:
              << "% of the drive work (more than " << 100 * PowerMeter::Balance::steady_ratio
              << (dem_ ? "%); settle longer (mill.start_time) or start the window later (power.window_start)\n"
                       : "%); run longer (simulation.end_time) or start the window later (power.window_start)\n");
+      // A resolved flow turns the drive's work into viscous dissipation and
+      // kinetic energy (the laminar test: within 0.3%); what is neither, the
+      // stabilisation dissipated, and the power depends on the mesh by about
+      // that much: beyond a tenth the run says so.
+      constexpr double unresolved_warning = 0.1;
+      if (!dem_ && b.drive_work > 0 && -b.relative_error() > unresolved_warning)
+        log_ << "millsim: warning: over the power window the viscous dissipation the mesh resolves and the fluid's kinetic energy "
+                "account for "
+             << 100 * (1 + b.relative_error())
+             << "% of the drive work; the rest is dissipated by the convection's stabilisation on a mesh too coarse for the flow, "
+                "so the power depends on the mesh by about that much (refine fluid.node_spacing; docs/mill-fluid.md)\n";
     }
     return {total_steps_, total_steps_ * dt_, wall_time()};
   }
@@ -307,6 +318,10 @@ private:
       fluid_->advance(step, dt_, g);
       torque += fluid_->drive_torque();
       power += fluid_->drive_power();
+      // Without media the window's balance is the fluid's: the drive's work
+      // against the viscous dissipation the mesh resolves plus the change of
+      // kinetic energy (one pass over the elements a step, in the window only).
+      if (!dem_ && power_ && power_->window_open((step - 1) * dt_)) absorbed = fluid_->viscous_power() * dt_;
     }
     if (power_ && !world_.meshes.parts.empty())
       power_->add(step * dt_, dt_, torque, power, absorbed, fluid_ ? fluid_->drive_power() : 0.0);
@@ -445,13 +460,16 @@ private:
       s["power_contact_W_mean"] = power_->window_power_mean() - power_->window_fluid_power_mean();
     }
     if (status == "completed" && !dem_) {
-      // The fluid's dissipation is not summed, so no balance: only whether
-      // the window is steady (the fluid has stopped spinning up).
+      // Whether the window is steady (the fluid has stopped spinning up),
+      // and how much of the drive's work the resolved viscous dissipation
+      // and the kinetic energy do not account for: the stabilisation's.
       const PowerMeter::Balance b = power_->balance(media_energy());
       s["fluid_spin_up"] = {{"drive_work_J", b.drive_work},
                             {"kinetic_energy_change_J", b.energy_change},
                             {"kinetic_energy_change_ratio", b.energy_change_ratio()},
-                            {"window_steady", b.steady()}};
+                            {"window_steady", b.steady()},
+                            {"viscous_dissipation_J", b.absorbed_work},
+                            {"unresolved_ratio", -b.relative_error()}};
     }
     if (!dem_) return;
     if (status == "completed") {

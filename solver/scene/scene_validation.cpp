@@ -112,9 +112,11 @@ private:
         report(path, value, "expected a NAME of letters, digits, '_' and '-' (it becomes part of dotted key paths)");
         continue;
       }
-      if (find_section(schema_path) != nullptr) {
+      if (const SectionSpec* section = find_section(schema_path)) {
         if (!value.is_table()) {
-          report(path, value, "expected a table [" + (here && here->named_children ? concrete + ".NAME" : path) + "]");
+          // [[materials]] (an array of tables) where [materials.NAME] is meant.
+          const std::string form = named ? concrete + ".NAME" : section->named_children ? path + ".NAME" : path;
+          report(path, value, "expected a table [" + form + "]");
           continue;
         }
         scene_.sections.insert(path);

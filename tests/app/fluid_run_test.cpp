@@ -176,14 +176,22 @@ TEST(MillFluidRun, DrivePowerBecomesTheViscousDissipation)
   EXPECT_GT(power, 0.0);
   EXPECT_NEAR(power, dissipation, 0.02 * dissipation);
   EXPECT_TRUE(summary.at("fluid_spin_up").at("window_steady").get<bool>());
+  // The window's own balance, summed every step, agrees: what neither the
+  // viscous dissipation nor the kinetic energy took is within the same 2%,
+  // and the run does not call the mesh too coarse.
+  EXPECT_LT(std::abs(summary.at("fluid_spin_up").at("unresolved_ratio").get<double>()), 0.02);
+  EXPECT_EQ(r.err.find("dissipated by the convection's stabilisation"), std::string::npos) << r.err;
   // All of it is the fluid's: no media.
   EXPECT_EQ(summary.at("power_fluid_W_mean").get<double>(), power);
   EXPECT_EQ(summary.at("power_contact_W_mean").get<double>(), 0.0);
+  // The same per-step values summed twice (round-off of the interval's mean).
   EXPECT_NEAR(last_value(dir, "fluid_power"), last_value(dir, "power"), 1e-12 * power);
-  // ω = 60 rpm through the whole window (after the ramp): P = T·ω.
+  // ω = 60 rpm through the whole window (after the ramp): P = T·ω, the two
+  // means over the window's steps differing by their round-off only.
   EXPECT_NEAR(power, summary.at("torque_Nm_mean").get<double>() * 2 * M_PI, 1e-9 * power);
   // A resolved flow driven by its walls is nowhere faster than they are
-  // (the overshoot warning's premise); the wall nodes themselves make it 1.
+  // (the overshoot warning's premise); the wall nodes themselves make it 1
+  // (1e-12: the ratio's round-off).
   EXPECT_LE(summary.at("fluid").at("largest_speed_over_wall_speed").get<double>(), 1.0 + 1e-12);
   EXPECT_EQ(r.err.find("times as fast as its fastest wall"), std::string::npos) << r.err;
   // The fixed nodes' chamber does not change its volume.
@@ -195,12 +203,31 @@ TEST(MillFluidRun, DrivePowerBecomesTheViscousDissipation)
     EXPECT_GT(io::read_real_dataset(results.id(), std::string("frames/000000/meshes/") + part + "/vertices").size(), 0u) << part;
 }
 
+TEST(MillFluidRun, AMeshTooCoarseForTheFlowIsReported)
+{
+  // The same chamber at 10 000 rpm (a rim speed of 63 m/s) on nodes 1 cm
+  // apart: the scene's cell Péclet number of 1.4 at 60 rpm and 7.5 mm grows
+  // 167 × 1.33 times, to about 310, far beyond what the mesh resolves, so
+  // the stabilisation takes a large share of the drive's work. The run
+  // must say so (beyond a tenth) and report the share.
+  const auto dir = scratch_directory("mill_fluid_coarse") / "run";
+  const ProcessResult r = run_millsim({"run", small_mill_fluid().string(), "--out", dir.string(), "--quiet", "--set", "mill.speed_rpm=1e4",
+                                       "--set", "mill.ramp_time=0.001", "--set", "simulation.end_time=0.002", "--set", "output.interval=0.0005",
+                                       "--set", "power.window_start=0.0015", "--set", "fluid.node_spacing=0.01"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto balance = nlohmann::json::parse(slurp(dir / "summary.json")).at("fluid_spin_up");
+  EXPECT_GT(balance.at("unresolved_ratio").get<double>(), 0.1) << balance;
+  EXPECT_NE(r.err.find("dissipated by the convection's stabilisation on a mesh too coarse for the flow"), std::string::npos) << r.err;
+}
+
 TEST(MillFluidRun, TheOutletPassesTheInflow)
 {
   // The same chamber with the paper's 0.24 m³/h through the inlet: the
   // chamber runs full on fixed nodes, so what comes in must go out; the
   // outlet's plug (FluidDomainSettings::plug_outflow) carries it out to
-  // round-off every step, and the volume does not change.
+  // round-off every step, and the volume does not change. A check of the
+  // plugs' bookkeeping through the run (both are set to a P1 flux), not of
+  // continuity inside the chamber (docs/mill-fluid.md).
   const auto dir = scratch_directory("mill_fluid_inflow") / "run";
   const ProcessResult r = run_millsim({"run", small_mill_fluid().string(), "--out", dir.string(), "--quiet", "--set",
                                        "fluid.inflow.rate=6.667e-5", "--set", "simulation.end_time=0.2", "--set",

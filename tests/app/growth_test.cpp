@@ -44,6 +44,9 @@ TEST(Growth, SpheresInsertedSmallReachTheirDrawnSizes)
     // The growth is a product of per-step factors: round-off of 1e-16 per
     // step over the 3000 steps of growth.
     EXPECT_NEAR(grown[i], drawn[i], 1e-12 * drawn[i]) << i;
+    // The mass is formed from the grown radius (SolidMaterial::mass:
+    // ρ·(4/3)π·r³), so it carries three times the radius's 1e-12 relative
+    // through r³, plus a few roundings of the formula: 1e-11.
     EXPECT_NEAR(mass[i], 3900 * 4.0 / 3.0 * M_PI * std::pow(drawn[i], 3), 1e-11 * mass[i]) << i;
   }
 }

@@ -70,6 +70,8 @@ TEST(MillRun, WindowWhileTheBedStillFallsIsReportedUnsteady)
   EXPECT_FALSE(balance.at("window_steady").get<bool>());
   EXPECT_LT(balance.at("media_energy_change_ratio").get<double>(), -0.05);
   EXPECT_NE(r.err.find("is not steady"), std::string::npos) << r.err;
+  // ... and names the keys that move the window.
+  EXPECT_NE(r.err.find("settle longer (mill.start_time) or start the window later (power.window_start)"), std::string::npos) << r.err;
   // The balance still closes (the 2%): a window open from t = 0 counts
   // from the energy at t = 0.
   EXPECT_NEAR(balance.at("relative_error").get<double>(), 0.0, 0.02);

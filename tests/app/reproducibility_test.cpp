@@ -4,6 +4,7 @@
 // used, so trajectories are bitwise equal (only diagnostic sums such as the
 // kinetic energy may differ in the last digits between thread counts).
 
+#include "kernels/types.hpp"
 #include "process.hpp"
 #include "solver/io/hdf5_file.hpp"
 
@@ -37,6 +38,9 @@ void expect_same_trajectories(const fs::path& a, const fs::path& b)
 
 TEST(Reproducibility, OneAndTwoThreadsGiveTheSameTrajectories)
 {
+  // The Serial build runs one thread whatever OMP_NUM_THREADS says: there
+  // the two runs would be the same run.
+  if (execution_space_name() == "Serial") GTEST_SKIP() << "one thread in the Serial build";
   const auto dir = scratch_directory("threads");
   ASSERT_EQ(run_millsim({"run", small_bed().string(), "--out", (dir / "one").string(), "--quiet"}, "OMP_NUM_THREADS=1").exit_code, 0);
   ASSERT_EQ(run_millsim({"run", small_bed().string(), "--out", (dir / "two").string(), "--quiet"}, "OMP_NUM_THREADS=2").exit_code, 0);
@@ -68,6 +72,12 @@ TEST(Reproducibility, TheBedHasContactsAndRebuilds)
   std::stringstream row(last);
   for (std::string cell; std::getline(row, cell, ',');) values.push_back(std::stod(cell));
   ASSERT_EQ(values.size(), 17u);
+  // Floors that say each thing happens, well below what the bed has (no
+  // measured value): its about 2.5 contacts per bead at the end
+  // (small_bed.toml) are some 250 pairs; its 200 beads of 2.5 mm stand about
+  // 7 mm deep on a 2 × 2 cm floor that alone holds some 60 of them; and a
+  // rebuild comes each time a bead has moved half the skin (0.3 × 1.5 mm / 2
+  // = 0.23 mm), some 40 times for the centimetre the top beads fall.
   EXPECT_GT(values[10], 50) << "particle contacts at the end";
   EXPECT_GT(values[12], 10) << "wall contacts at the end";
   EXPECT_GT(values[14], 5) << "neighbour-list rebuilds";

@@ -128,10 +128,8 @@ TEST(Restart, UnusableRestartsAreRefusedBeforeAnyStep)
     EXPECT_EQ(r.exit_code, 2) << c.key << ": " << r.err;
     EXPECT_NE(r.err.find(c.key), std::string::npos) << r.err;
     EXPECT_NE(r.err.find(c.problem), std::string::npos) << r.err;
-    // The directory may exist (the command line checks that it can be made),
-    // but nothing is written into it.
-    EXPECT_FALSE(fs::exists(dir / "refused" / "results.h5")) << c.key;
-    EXPECT_FALSE(fs::exists(dir / "refused" / "summary.json")) << c.key;
+    // Nothing is written (the check of --out leaves no directory either).
+    EXPECT_FALSE(fs::exists(dir / "refused")) << c.key;
   }
   // A scene without the saved particles' material.
   text = slurp(small_bed());
@@ -139,7 +137,9 @@ TEST(Restart, UnusableRestartsAreRefusedBeforeAnyStep)
   const fs::path renamed = write_text(dir / "renamed.toml", text);
   const ProcessResult r = run_millsim({"run", renamed.string(), "--out", (dir / "refused").string(), "--quiet", "--set", from});
   EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("particles.restart_from"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("material 'bead'"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "refused")) << "nothing is written";
 }
 
 }  // namespace

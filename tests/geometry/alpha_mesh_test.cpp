@@ -30,7 +30,10 @@ TEST(AlphaMesh, LatticeCubeIsMeshedWholeWithItsSurfaceAsBoundary)
   add_lattice(nodes, 6, Eigen::Vector3d::Zero());
   const AlphaMesh mesh = alpha_mesh(nodes, std::vector<double>(nodes.size(), h), 1.2);
   const double side = 5 * h;
-  // Round-off of sums of 125 cube volumes: 1e-12 relative.
+  // Round-off of sums: the volume over the tetrahedra of 125 lattice cubes
+  // (5 or 6 each, at most 750 rounded additions: 8e-14 relative) to 1e-12
+  // relative; the area over the 300 surface triangles (2 per face square,
+  // at most 3e-14 relative) to 1e-12·side², which is 1.7e-13 of 6·side².
   EXPECT_NEAR(mesh.volume(nodes), side * side * side, 1e-12 * side * side * side);
   EXPECT_NEAR(mesh.boundary_area(nodes), 6 * side * side, 1e-12 * side * side);
   EXPECT_EQ(mesh.tetrahedra.size(), static_cast<std::size_t>(mesh.delaunay_tetrahedra));  // nothing dropped
@@ -57,6 +60,9 @@ TEST(AlphaMesh, ThresholdIsTheCircumradiusOverTheSpacing)
   const std::vector<double> spacing(nodes.size(), h);
   EXPECT_TRUE(alpha_mesh(nodes, spacing, 0.86).tetrahedra.empty());
   const AlphaMesh all = alpha_mesh(nodes, spacing, 0.87);
+  // Round-off of the sum over the tetrahedra of 27 lattice cubes (at most
+  // 162 rounded additions: 2e-14 relative), to 1e-12 relative; the same
+  // for the doubled spacing below.
   EXPECT_NEAR(all.volume(nodes), 27 * h * h * h, 1e-12 * 27 * h * h * h);
   // The per-node spacing enters as the mean over a tetrahedron's nodes: twice
   // the spacing halves the α needed.
@@ -75,6 +81,12 @@ TEST(AlphaMesh, GapsAndDetachedNodesAreNotBridged)
   const AlphaMesh mesh = alpha_mesh(nodes, std::vector<double>(nodes.size(), h), 1.2);
   const double cube = std::pow(4 * h, 3);
   EXPECT_LT(mesh.tetrahedra.size(), static_cast<std::size_t>(mesh.delaunay_tetrahedra));
+  // Round-off of sums: the volume over the tetrahedra of 2 × 64 lattice
+  // cubes (at most 768 rounded additions: 8e-14 relative) to 1e-12·cube,
+  // 5e-13 of 2·cube; the area over the 384 surface triangles to 1e-12·h²,
+  // 5e-15 of 192·h². That is below the worst case of 384 rounded additions
+  // (4e-14) but about four times their √N estimate (1.3e-15): a margin over
+  // the measured sum, not a bound on its round-off.
   EXPECT_NEAR(mesh.volume(nodes), 2 * cube, 1e-12 * cube);
   EXPECT_NEAR(mesh.boundary_area(nodes), 2 * 6 * 16 * h * h, 1e-12 * h * h);
   for (const auto& t : mesh.tetrahedra) {

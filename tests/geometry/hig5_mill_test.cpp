@@ -33,6 +33,9 @@ TEST(Hig5Mill, DefaultEnclosesThePapersVolume)
   // Chamber = enclosed − shaft − nine disc annuli, by hand.
   const double shaft = M_PI * 0.02 * 0.02 * (0.3508 - 0.02), discs = 9 * M_PI * (0.06 * 0.06 - 0.02 * 0.02) * 0.01;
   EXPECT_NEAR(mill.chamber_volume, mill.enclosed_volume - shaft - discs, 1e-12);  // m³, round-off of litres (1e-3 m³)
+  // The default mill has 18 528 triangles (docs/mill.md: casing 4 896, shaft
+  // 3 264, nine discs of 1 152); 1000 only says the parts were meshed (the
+  // count itself is checked against hig5_triangle_bound below).
   EXPECT_GT(mill.triangle_count(), 1000u);
 }
 
@@ -81,7 +84,11 @@ TEST(Hig5Mill, InletAndOutletPatchesCoverTheirCircles)
     const Eigen::Vector3d centroid =
         (fine.casing.vertices[fine.casing.triangles[t][0]] + fine.casing.vertices[fine.casing.triangles[t][1]] +
          fine.casing.vertices[fine.casing.triangles[t][2]]) / 3;
-    EXPECT_NEAR(centroid.z(), fine.casing.patch[t] == inlet_patch ? 0.0 : d.chamber_height, 1e-12);  // floor and lid
+    // Floor and lid: their vertices lie at z = 0 and z = H exactly, so the
+    // centroid is off by about an ulp of H (6e-17 m); 1e-12 m is the
+    // generator's own test for floor and lid, and a side-wall triangle's
+    // centroid is a third of a 2 mm ring or more away.
+    EXPECT_NEAR(centroid.z(), fine.casing.patch[t] == inlet_patch ? 0.0 : d.chamber_height, 1e-12);
   }
 }
 

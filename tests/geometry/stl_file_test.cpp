@@ -92,6 +92,10 @@ TEST_F(StlFile, AsciiWithScale)
   const TriangleMesh tet = read_stl(write("tet.stl", ascii_tetrahedron), 0.01, "tet");  // cm → m
   EXPECT_EQ(tet.triangles.size(), 4u);
   EXPECT_EQ(tet.vertices.size(), 4u);
+  // ASCII numbers are read and scaled in double: the four triangles' area
+  // (2.4e-4 m²) carries a few roundings, ~1e-19 m²; 1e-15 m² (4e-12 relative)
+  // is a wide margin over that, yet 1e4 below what float coordinates (as in
+  // a binary file, 6e-8 relative each) would give.
   EXPECT_NEAR(tet.surface_area(), 1e-4 * (1.5 + std::sqrt(3.0) / 2), 1e-15);
 }
 

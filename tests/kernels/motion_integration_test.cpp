@@ -182,7 +182,12 @@ TEST(MotionIntegration, DeferredHalfKickIsTheSameVelocityVerletStep)
       EXPECT_NEAR(vb(i, d), va(i, d), 1e-12 * (std::abs(va(i, d)) + 1e-3));
       EXPECT_NEAR(wb(i, d), wa(i, d), 1e-12 * (std::abs(wa(i, d)) + 1e-3));
     }
-  // Before the last half kick the velocity is half a step of gravity behind.
+  // Before the last half kick the velocity is half a step of gravity behind
+  // (particle 0 has no load along z). The two v_z (about 1.4 m/s) carry
+  // the round-off of 100 steps, two roundings a step in the plain scheme
+  // and one in the deferred (half an ulp each, 1.1e-16 m/s): at most 3e-14
+  // m/s together; 1e-12 m/s is a margin over that, 2e-9 of the 4.9e-4 m/s
+  // half kick it checks.
   EXPECT_NEAR(va(0, 2) - v_behind(0, 2), 0.5 * dt * g[2], 1e-12);
 }
 

@@ -14,17 +14,19 @@ namespace {
 
 // Each particle's mass and stiffness factor as the kernels form them (a free
 // function: a device lambda may not sit in a test body).
-View<Real* [2]> mass_and_stiffness(const ParticleState& state)
+// Mass, stiffness factor and moment of inertia, as the kernels form them.
+View<Real* [3]> mass_and_stiffness(const ParticleState& state)
 {
   const ParticleMass mass_of(state);
   const auto x = state.position;
   const auto material = state.material;
   const auto solids = state.solids;
-  View<Real* [2]> formed("test::mass_and_stiffness", state.size());
+  View<Real* [3]> formed("test::mass_and_stiffness", state.size());
   Kokkos::parallel_for(
       "test::mass_and_stiffness", range(state.size()), KOKKOS_LAMBDA(const int i) {
         formed(i, 0) = mass_of(i);
         formed(i, 1) = solids(material(i)).stiffness_factor(x(i, 3));
+        formed(i, 2) = sphere_inertia(mass_of(i), x(i, 3));
       });
   return formed;
 }
@@ -50,6 +52,7 @@ TEST(ParticleGrowth, SizeDependentFieldsFollowTheRadius)
       EXPECT_NEAR(x(i, 3), r, 1e-15 * r);
       EXPECT_NEAR(f(i, 0), mass, 1e-14 * mass);
       EXPECT_NEAR(f(i, 1), with_radius ? 5e7 * r : 2e4, 1e-14 * f(i, 1));
+      EXPECT_NEAR(f(i, 2), 0.4 * mass * r * r, 1e-14 * f(i, 2));  // I = (2/5)·m·r² of a solid sphere
       EXPECT_EQ(x(i, 0), p.position[i][0]);  // centres stay
     }
   }

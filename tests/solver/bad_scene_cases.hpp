@@ -157,6 +157,8 @@ inline std::vector<BadSceneCase> bad_scene_cases()
        "expected the name of a [materials.NAME] table: bead", 9},
       {"TableNameWithADot", valid_scene + "\n[materials.\"a.b\"]\ndensity = 2500.0\n", {}, "materials.a.b",
        "expected a NAME of letters, digits, '_' and '-'", -1},
+      {"ArrayOfTablesForNamedTables", edit("[materials.bead]\ndensity = 3900.0\n", "[[materials]]\ndensity = 3900.0\n"), {}, "materials",
+       "expected a table [materials.NAME]", 5},
       {"MaterialThatIsNotATable", edit("[materials.bead]\ndensity = 3900.0\n", "[materials]\nbead = 5\n"), {}, "materials.bead",
        "expected a table [materials.NAME]", 6},
       {"UnknownWallMaterial", valid_scene + "\n[plane_walls.floor]\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\nmaterial = \"glass\"\n", {},

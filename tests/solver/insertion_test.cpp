@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -35,6 +36,23 @@ void expect_no_overlap(const Insertion& in)
       for (int k = 0; k < 3; ++k) d2 += (p.position[i][k] - p.position[j][k]) * (p.position[i][k] - p.position[j][k]);
       ASSERT_GE(std::sqrt(d2), p.radius[i] + p.radius[j]) << "spheres " << i << " and " << j << " overlap";
     }
+}
+
+// Every sphere inside the box [lower, upper], its diameter within
+// [d_min, d_max]; 1e-12 m is the round-off of placing a sphere on the
+// boundary (coordinates of 0.1 m carry 1e-17 m per ulp).
+void expect_inside_box(const Insertion& in, const std::array<double, 3>& lower, const std::array<double, 3>& upper, double d_min, double d_max)
+{
+  for (std::size_t i = 0; i < in.particles.radius.size(); ++i) {
+    const auto& x = in.particles.position[i];
+    const double r = in.particles.radius[i];
+    for (int k = 0; k < 3; ++k) {
+      ASSERT_GE(x[k] - r, lower[k] - 1e-12) << "sphere " << i;
+      ASSERT_LE(x[k] + r, upper[k] + 1e-12) << "sphere " << i;
+    }
+    ASSERT_GE(2 * r, d_min) << "sphere " << i;
+    ASSERT_LE(2 * r, d_max) << "sphere " << i;
+  }
 }
 
 TEST(Insertion, AnnulusHoldsNonOverlappingSpheresInsideItAndAroundTheShaft)
@@ -77,6 +95,7 @@ std_diameter = 0.25e-3
   // The report sums the same masses in its own order: round-off of 1500 terms.
   EXPECT_NEAR(in.report.mass, mass, 1e-12 * mass);
   const double region = M_PI * (0.04 * 0.04 - 0.01 * 0.01) * 0.05;
+  // The same volumes over the same region, summed in another order: round-off.
   EXPECT_NEAR(in.report.packing_fraction, volume / region, 1e-12);
 }
 
@@ -101,6 +120,7 @@ mass_fraction = 0.5
 )");
   const Insertion in = insert_particles(s);
   expect_no_overlap(in);
+  expect_inside_box(in, {-0.05, -0.05, 0.0}, {0.05, 0.05, 0.1}, 2e-3, 4e-3);
   double fine = 0, coarse = 0;
   for (double r : in.particles.radius) (2 * r <= 3e-3 ? fine : coarse) += 3900 * 4.0 / 3.0 * M_PI * r * r * r;
   const double largest_bead = 3900 * M_PI / 6 * 4e-3 * 4e-3 * 4e-3;
@@ -131,6 +151,8 @@ diameter_max = 2e-3
 mass_fraction = 0.5
 )");
   const Insertion in = insert_particles(s);
+  expect_no_overlap(in);
+  expect_inside_box(in, {-0.05, -0.05, 0.0}, {0.05, 0.05, 0.1}, 1e-3, 2e-3);
   int small = 0;
   for (double r : in.particles.radius) small += r < 0.75e-3;
   EXPECT_EQ(in.particles.radius.size(), 900u);

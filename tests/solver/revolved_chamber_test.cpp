@@ -30,6 +30,10 @@ TEST(RevolvedChamber, NodesLieInTheFluidAndOnTheirWalls)
 {
   const RevolvedChamber c = two_disc_chamber();
   const ChamberFluid f = chamber_fluid(c, 0.005);
+  // m: a node on a wall is there to the round-off of r·cos, r·sin and the
+  // levels' sums (a few ulp of 0.1 m, 1e-17 m); one off a wall is a level's
+  // gap (4.8 mm or more here) less its jitter (at most 1 mm) from it:
+  // 1e-12 m tells the two apart by orders either way.
   const double eps = 1e-12;
   std::size_t agitator = 0, casing = 0, inlet = 0, outlet = 0;
   for (std::size_t a = 0; a < f.nodes.size(); ++a) {
@@ -122,6 +126,9 @@ TEST(RevolvedChamber, TheAgitatorTurnsAboutTheChamberAxis)
     ASSERT_GE(r.z(), -1e-12) << a;  // the floor at the base
     // ω·ẑ × (x − base) on the agitator, at rest elsewhere (the inlet closed).
     const Eigen::Vector3d expected = f.agitator[a] ? Eigen::Vector3d(-omega * r.y(), omega * r.x(), 0) : Eigen::Vector3d::Zero();
+    // The same product ω·ẑ × (x − base) formed again: a few ulp of
+    // ω·r ≤ 2.3 m/s (4e-16 m/s); a turn about the origin instead of the base
+    // would be off by ω·|base| ≈ 7 m/s.
     EXPECT_LT((n.wall_velocity[a] - expected).norm(), 1e-12) << a;
   }
 }

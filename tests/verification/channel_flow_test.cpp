@@ -127,6 +127,9 @@ TEST(ChannelFlow, PlugInflowDevelopsPoiseuilleAndTheOutletDeliversTheInflow)
       worst = std::max(worst, std::abs(nodes.velocity[a].x() - 6 * mean * y * (1 - y)));
       // Plane flow: the slip planes hold u_z = 0; the middle layer's u_z,
       // from the lattice's tetrahedra not being symmetric in z, stays small.
+      // Against 0 (the plane flow has none): 1e-3 of the peak, a tenth of the
+      // profile's 1% bound, is a margin over the measured u_z, not an
+      // estimate of it.
       EXPECT_NEAR(nodes.velocity[a].z(), 0.0, 1e-3 * peak);
     }
     std::printf("x = %.1f·H: largest |u − u_Poiseuille| = %.3g%% of the peak\n", i * h / height, 100 * worst / peak);
@@ -167,11 +170,17 @@ TEST(ChannelFlow, ConvectionDominatedInflowIsStableBeyondTheGalerkinLimit)
   std::printf("%d steps, the smallest %.3g s (Galerkin's 2ν/|c|² %.3g s); outflow %.6g m³/s, inflow %.6g (%.2g relative); top speed %.3g m/s\n",
               steps, smallest, galerkin, outlet, inflow, outlet / inflow - 1, largest);
   // The step the stabilised scheme ran on, at half its limit, is several
-  // times what the unstabilised one would allow.
+  // times what the unstabilised one would allow: half of h/|c| over 2ν/|c|²
+  // is h·|c|/(4ν) = 7.5 at |c| = 1.5·U (measured 7.7, docs/pfem.md); 3 asks
+  // for well beyond Galerkin's step without depending on the limit's constant.
   EXPECT_GT(smallest, 3 * galerkin);
   EXPECT_NEAR(outlet, inflow, 0.01 * inflow);  // the 1% at steady state
   // No wiggles: the developing profile stays between rest and 1.6·U (the
-  // developed parabola's peak is 1.5·U), and the flow stays plane.
+  // developed parabola's peak is 1.5·U), and the flow stays plane. The
+  // entering flow has u_x ≥ 0 (no backflow in a straight channel): −0.01·U
+  // (1% of U, as for the outflow) is a margin over the measured undershoot,
+  // far inside the unstabilised scheme's wiggles, which reach 3·U
+  // (docs/pfem.md).
   for (std::size_t a = 0; a < nodes.size(); ++a) {
     EXPECT_GT(nodes.velocity[a].x(), -0.01 * plug) << a;
     EXPECT_LT(nodes.velocity[a].x(), 1.6 * plug) << a;

@@ -41,7 +41,8 @@ TEST_P(ChungOoiNormal, ElasticImpactReboundsAtImpactSpeedWithTheHertzOverlap)
   EXPECT_NEAR(r.restitution, 1.0, 1e-4);  // no damping: energy back to round-off and O((ω dt)²)
   EXPECT_NEAR(r.max_overlap, c.hertz_overlap, 1e-3 * c.hertz_overlap);  // peak sampled at 2000 steps per contact
   const double linear_time = M_PI * std::sqrt(m_eff / s.stiffness);
-  // 1%: the contact law's tolerance for the contact time (counted in whole steps, 2000 per contact).
+  // 1%: the tolerance for the contact time (measured between the
+  // interpolated zero crossings of the overlap, 2000 steps per contact).
   EXPECT_NEAR(r.contact_time, linear_time, 0.01 * linear_time);
   RecordProperty("linear_contact_time_us", std::to_string(r.contact_time * 1e6));
   RecordProperty("hertz_contact_time_us", std::to_string(c.hertz_time * 1e6));

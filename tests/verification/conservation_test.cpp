@@ -77,6 +77,10 @@ TEST(Conservation, EnergyOfAnUndampedFrictionlessPackingDriftsLessThan1e4)
     if (s % 1000 == 0) worst = std::max(worst, std::abs(total_energy(h, walls) - e0) / e0);
   }
   EXPECT_LT(worst, 1e-4) << "relative energy change over 1e4 steps";
+  // The start has 1176 touching pairs (the nearest neighbours of the finite
+  // 4×4×4 FCC block: 12 for an inner sphere, 9.2 on average with the surface
+  // ones), held compressed by the walls at the outer spheres; 700 (60% of
+  // them) only says the packing did not come apart, a margin under it.
   EXPECT_GT(h.last_pairs().touching_pairs, 700) << "the packing stays dense (about 12 contacts per sphere)";
 }
 
@@ -99,8 +103,9 @@ TEST(Conservation, LinearMomentumOfAWallFreeSystemIsConservedToRoundOff)
   for (int s = 0; s < 5000; ++s) h.step(dt);
   const auto [p1, unused] = momentum();
   (void)unused;
-  // Forces of a pair are computed from both sides with exactly negated
-  // inputs, so they cancel exactly; the per-particle sums only reorder the
+  // A pair's force is evaluated once and added to one particle and
+  // subtracted from the other (Newton's third law in the kernel), so the
+  // pair's ±f cancel exactly; the per-particle sums only reorder the
   // additions: round-off, ~1e-16 per step of the momentum scale.
   EXPECT_LT(norm(p1 - p0), 1e-12 * scale);
 }

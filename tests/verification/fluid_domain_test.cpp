@@ -187,6 +187,10 @@ TEST(FluidDomain, VolumeCorrectionHoldsTheVolumeOfACollapsingColumn)
   const double free = column_volume_drift(false), held = column_volume_drift(true);
   std::printf("largest volume change to T = 1.5: %.3g%% without the correction, %.3g%% with it\n", 100 * free, 100 * held);
   EXPECT_LT(held, 0.005);
+  // 5×: the correction removes at least four fifths of the drift the
+  // uncorrected run has; measured 4.0% against 0.12% (above, docs/pfem.md),
+  // about 33×, so 5 is a wide margin that still fails if the correction
+  // stops acting.
   EXPECT_GT(free, 5 * held) << "the correction, not the flow, holds the volume";
 }
 

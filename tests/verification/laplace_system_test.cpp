@@ -40,6 +40,10 @@ TEST(P1Tetrahedron, ReferenceTetrahedronAndLinearFields)
     for (int a = 0; a < 4; ++a) reproduced += (g.dot(x[a]) + 5.0) * t.gradient.row(a);
     // Round-off of inverting J: 1e-9 even for the flattest of 20 random tetrahedra.
     EXPECT_LT((reproduced.transpose() - g).norm(), 1e-9 * g.norm()) << trial;
+    // The determinant of J and the triple product add the same six products
+    // of edge components (each below 2³ = 8: the nodes lie in [−1, 1]³) in
+    // another grouping: they differ by round-off of those terms over 6, of
+    // order 1e-15; 1e-14 is a margin over it.
     EXPECT_NEAR(t.volume, (x[1] - x[0]).dot((x[2] - x[0]).cross(x[3] - x[0])) / 6, 1e-14);
   }
 }

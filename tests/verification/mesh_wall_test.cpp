@@ -141,7 +141,12 @@ TEST(MeshWall, ObliqueSlidingImpactEqualsTheAnalyticPlane)
     EXPECT_NEAR((&mesh.velocity_after.x)[d], (&v.x)[d], 1e-9 * norm(v));
     EXPECT_NEAR((&mesh.spin_after.x)[d], (&w.x)[d], 1e-9 * norm(w));
   }
-  EXPECT_GT(norm(w), 100.0);  // it did spin up: friction acted
+  // It did spin up: friction acted. The impact slides throughout (the
+  // contact point's tangential speed falls by 3.5·μ·(1 + e)·v_n = 0.32 m/s
+  // of its 1.55 m/s), so Δω = (5/2)·μ·(1 + e)·v_n/R = 225 rad/s; 100 only
+  // tells friction from none (the value itself is the plane's, to 1e-9,
+  // above).
+  EXPECT_GT(norm(w), 100.0);
 }
 
 TEST(MeshWall, BeadHeldOnARotatingDiscGivesCoulombTorqueAndArchardWear)
@@ -203,7 +208,10 @@ TEST(MeshWall, BeadHeldOnARotatingDiscGivesCoulombTorqueAndArchardWear)
                                                         std::to_string((wear_volume() - wear_before - expected_wear) / expected_wear));
   EXPECT_NEAR(torque_sum / steps, -mu * F_n * rho, 0.005 * mu * F_n * rho);
   EXPECT_NEAR(wear_volume() - wear_before, expected_wear, 0.005 * expected_wear);
-  EXPECT_NEAR(h.positions()[0].x, rho, 1e-9);  // held in place
+  // Held in place: the friction acts along y (the disc slides under the
+  // bead at ω·ρ in y), so x, the lever arm, moves by round-off only; 1e-9 m
+  // is 2.5e-8 of ρ, far inside the torque's and the wear's 0.5%.
+  EXPECT_NEAR(h.positions()[0].x, rho, 1e-9);
 }
 
 }  // namespace

@@ -107,6 +107,11 @@ TEST(TaylorCouette, NewtonianTorqueAndProfileFollowTheClosedForm)
     const Eigen::Vector3d along(-x.y() / r, x.x() / r, 0);
     worst = std::max(worst, std::abs(n.velocity[i].dot(along) - (a * r + b / r)));
   }
+  // 1%: the O(h²) errors of 8 cells across the gap. P1 interpolation of
+  // A·r + B/r misses by up to h²/8·|u''| = h²·B/(4·R1³), 0.18% of Ω·R1 at
+  // R1, and the rings are polygons whose chords cut the inner cylinder by
+  // h²/(8·R1) = 10 μm, 0.13% of Ω·R1 through the wall shear of 5.2 1/s;
+  // 1% is a margin of about three over their sum.
   EXPECT_LT(worst, 0.01 * omega * r1);
 }
 
