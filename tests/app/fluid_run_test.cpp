@@ -80,6 +80,8 @@ TEST(FluidRun, ColumnAtRestIsHydrostaticInTheOutputs)
   const auto& fluid = summary["fluid"];
   // The box's volume, 0.02 × 0.02 × 0.04 m³, meshed exactly (round-off).
   EXPECT_NEAR(fluid["volume_initial_m3"].get<double>(), 0.02 * 0.02 * 0.04, 1e-15);
+  // At rest the nodes do not move: the volume changes by the round-off of
+  // re-summing the same tetrahedra (about 1e-16), 1e-12 a wide margin.
   EXPECT_LT(fluid["largest_volume_change"].get<double>(), 1e-12) << "at rest: no drift";
   EXPECT_EQ(fluid["remeshes"], 1) << "at rest: meshed once";
   for (const char* key : {"remesh", "assemble", "factorise", "solve"}) EXPECT_TRUE(fluid["times_s"].contains(key)) << key;
@@ -147,6 +149,7 @@ TEST(FluidRun, AForcedTooLargeTimeStepIsStoppedWithTheCause)
   const ProcessResult r = run_millsim(run);
   EXPECT_EQ(r.exit_code, 3) << r.err;
   EXPECT_NE(r.err.find("numerical failure at step 1"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("convective limit"), std::string::npos) << "the cause, not a runaway speed: " << r.err;
   const auto summary = nlohmann::json::parse(slurp(dir / "summary.json"));
   EXPECT_EQ(summary["status"], "failed");
   EXPECT_EQ(summary["error"]["entity"].get<std::string>().rfind("fluid", 0), 0u) << summary["error"];

@@ -25,7 +25,7 @@ namespace millsim::pfem {
 namespace {
 
 // A 17³ lattice (4 913 nodes: above the size from which the loops split
-// between threads) of jittered water nodes, no-slip walls on the sides and
+// between threads) of jittered nodes of the Cross slurry, no-slip walls on the sides and
 // the floor, open at the top; the lower half fixed (Eulerian, so that the
 // convection and its stabilisation run), the rest moving; a swirl of up to
 // 1 cm/s.

@@ -123,7 +123,7 @@ TEST(RevolvedChamber, TheAgitatorTurnsAboutTheChamberAxis)
   const FluidNodes& n = domain->nodes();
   for (std::size_t a = 0; a < n.size(); ++a) {
     const Eigen::Vector3d r = n.position[a] - c.base;
-    ASSERT_GE(r.z(), -1e-12) << a;  // the floor at the base
+    ASSERT_GE(r.z(), -1e-12) << a;  // the floor at the base (1e-12 m: the round-off of a node placed on it)
     // ω·ẑ × (x − base) on the agitator, at rest elsewhere (the inlet closed).
     const Eigen::Vector3d expected = f.agitator[a] ? Eigen::Vector3d(-omega * r.y(), omega * r.x(), 0) : Eigen::Vector3d::Zero();
     // The same product ω·ẑ × (x − base) formed again: a few ulp of

@@ -131,7 +131,9 @@ TEST(AlgebraicMultigrid, IterationsBarelyGrowWithTheGridUnlikeJacobis)
     x = cg.solve(b);
     jacobi[g] = static_cast<int>(cg.iterations());
   }
-  EXPECT_GT(jacobi[1], 1.8 * jacobi[0]);  // the premise: Jacobi's do double
+  // The premise: Jacobi's iterations grow as √κ ∝ 1/h, so they double when
+  // h halves (1.8: the count's few iterations of rounding either way).
+  EXPECT_GT(jacobi[1], 1.8 * jacobi[0]);
   EXPECT_LE(multigrid[1], 1.3 * multigrid[0])
       << multigrid[0] << " then " << multigrid[1] << "; Jacobi " << jacobi[0] << " then " << jacobi[1];
   EXPECT_LT(5 * multigrid[1], jacobi[1]) << multigrid[1] << " against " << jacobi[1];

@@ -258,8 +258,8 @@ TEST(ChannelFlow, CrossSlurryBetweenPlatesMatchesTheSemiAnalyticProfileAndFlowRa
   const geometry::AlphaMesh mesh = geometry::alpha_mesh(nodes.position, std::vector<double>(nodes.size(), h), 1.2);
   FractionalStep step;
   // The lowest cross-channel mode decays at least as fast as with the
-  // midplane's (largest) viscosity: e^−7.9 after 0.8·H²·ρ/μ_wall, with
-  // μ_wall the smallest viscosity in the channel.
+  // wall's (smallest) viscosity, the shear-thinned one: e^−7.9 after
+  // 0.8·H²·ρ/μ_wall, the slowest decay the channel can have.
   const double b = height / 2, wall_rate = law.rate_at(force * b);
   const int steps = run_for(step, nodes, mesh, slurry, 0.8 * height * height * slurry.density / slurry.viscosity_at(wall_rate));
 

@@ -81,7 +81,7 @@ TEST(Conservation, EnergyOfAnUndampedFrictionlessPackingDriftsLessThan1e4)
   // 4×4×4 FCC block: 12 for an inner sphere, 9.2 on average with the surface
   // ones), held compressed by the walls at the outer spheres; 700 (60% of
   // them) only says the packing did not come apart, a margin under it.
-  EXPECT_GT(h.last_pairs().touching_pairs, 700) << "the packing stays dense (about 12 contacts per sphere)";
+  EXPECT_GT(h.last_pairs().touching_pairs, 700) << "the packing stays dense (12 contacts per inner sphere, 9.2 on average)";
 }
 
 TEST(Conservation, LinearMomentumOfAWallFreeSystemIsConservedToRoundOff)

@@ -267,6 +267,8 @@ TEST(FluidDomain, NodesCloserThanTheMergeDistanceAreMerged)
   EXPECT_EQ(water.remeshes(), 1);
   bool wall_kept = false;
   for (std::size_t a = 0; a < water.nodes().size(); ++a)
+    // The kept node is the wall node itself, not moved (1e-12 m: any
+    // round-off of a copy, far below the 0.02 m spacing).
     wall_kept = wall_kept || (water.nodes().wall[a] && (water.nodes().position[a] - wall_node).norm() < 1e-12);
   EXPECT_TRUE(wall_kept);
 }

@@ -31,7 +31,7 @@ TEST(Hydrostatic, WaterColumnStaysAtRestWithHydrostaticPressure)
   FractionalStep step;
   const double dt = 1e-3;  // s
   double max_speed = 0;
-  for (int s = 0; s < 200; ++s) max_speed = step.advance(nodes, mesh, water, Eigen::Vector3d(0, 0, -g), dt).max_speed;
+  for (int s = 0; s < 200; ++s) max_speed = std::max(max_speed, step.advance(nodes, mesh, water, Eigen::Vector3d(0, 0, -g), dt).max_speed);
   double worst = 0;
   for (std::size_t a = 0; a < nodes.size(); ++a)
     worst = std::max(worst, std::abs(nodes.pressure[a] - water.density * g * (height - nodes.position[a].z())));

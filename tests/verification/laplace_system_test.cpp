@@ -23,6 +23,9 @@ namespace {
 TEST(P1Tetrahedron, ReferenceTetrahedronAndLinearFields)
 {
   const P1Tetrahedron unit = p1_tetrahedron({Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, 0, 1)});
+  // The reference tetrahedron's volume and gradients are exact in binary
+  // but for the inversion's rounding: 4 ulp (DOUBLE_EQ) and Eigen's
+  // isApprox (relative 1e-12).
   EXPECT_DOUBLE_EQ(unit.volume, 1.0 / 6);
   EXPECT_TRUE(unit.gradient.row(0).isApprox(Eigen::RowVector3d(-1, -1, -1)));
   EXPECT_TRUE(unit.gradient.row(1).isApprox(Eigen::RowVector3d(1, 0, 0)));

@@ -56,7 +56,8 @@ struct Torques {
 };
 
 // Stepped from rest until the inner torque changes by less than 1e-6 of
-// itself over 10 steps of dt.
+// itself over 10 steps of dt: the spin-up decays as e^(−t/τ), so what is
+// left then is about 1e-6·τ/(10·dt) of the torque, far below the 2% bound.
 Torques steady_torques(Couette& c, double dt)
 {
   const Eigen::Vector3d g = Eigen::Vector3d::Zero();
