@@ -2,8 +2,9 @@
 // Drive torque and power of the turning parts, sampled every step: means over
 // each output interval (for timeseries.csv), the mean and standard deviation
 // over the steady window (for summary.json), and the window's energy
-// balance: the drive's work against the work absorbed by the contacts plus
-// the change of the media's kinetic and potential energy.
+// balance: the drive's work against the work absorbed by the contacts (or
+// the fluid's viscous dissipation) plus the change of the media's (or the
+// fluid's) kinetic and potential energy.
 
 #include <cmath>
 #include <cstddef>
@@ -15,8 +16,9 @@ public:
   explicit PowerMeter(double window_start) : window_start_(window_start) {}
 
   // One step of length dt ending at time t: the drive torque (N·m, summed
-  // over the turning parts), its power (W), the work the contacts absorbed
-  // in the step (J) and the part of the power that went into the fluid (W).
+  // over the turning parts), its power (W), the work absorbed in the step
+  // (J: by the contacts, or in a mill without media by the fluid's resolved
+  // viscous dissipation) and the part of the power that went into the fluid (W).
   void add(double t, double dt, double torque, double power, double absorbed, double fluid_power);
 
   // The media's energy (kinetic + rotational + potential, J) when the window

@@ -11,9 +11,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace millsim::testing {
 namespace {
@@ -223,14 +226,48 @@ TEST(MillFluidRun, AMeshTooCoarseForTheFlowIsReported)
   EXPECT_NE(r.err.find("dissipated by the convection's stabilisation on a mesh too coarse for the flow"), std::string::npos) << r.err;
 }
 
+// The flux ∫u_z dA of the P1 velocity through the plane z = z0 (m³/s),
+// summed over the tetrahedra it cuts: each cut is a triangle or a
+// quadrilateral, fanned into triangles over which the linear u_z integrates
+// to the area times the mean of the corners' values.
+double flux_through_plane(const std::vector<double>& x, const std::vector<double>& u, const std::vector<double>& tetrahedra, double z0)
+{
+  double flux = 0;
+  for (std::size_t e = 0; e + 4 <= tetrahedra.size(); e += 4) {
+    std::array<double, 4> side;
+    std::array<std::size_t, 4> node;
+    for (int a = 0; a < 4; ++a) {
+      node[a] = static_cast<std::size_t>(tetrahedra[e + a]);
+      side[a] = x[3 * node[a] + 2] - z0;
+    }
+    std::vector<std::array<double, 3>> cut;  // x, y and u_z where an edge crosses the plane
+    for (int a = 0; a < 4; ++a)
+      for (int b = a + 1; b < 4; ++b)
+        if ((side[a] < 0) != (side[b] < 0)) {
+          const double w = side[a] / (side[a] - side[b]);
+          const auto along = [&](const std::vector<double>& f, int k) { return f[3 * node[a] + k] + w * (f[3 * node[b] + k] - f[3 * node[a] + k]); };
+          cut.push_back({along(x, 0), along(x, 1), along(u, 2)});
+        }
+    if (cut.size() < 3) continue;
+    double cx = 0, cy = 0;
+    for (const auto& c : cut) cx += c[0] / cut.size(), cy += c[1] / cut.size();
+    std::sort(cut.begin(), cut.end(), [&](const auto& p, const auto& q) { return std::atan2(p[1] - cy, p[0] - cx) < std::atan2(q[1] - cy, q[0] - cx); });
+    for (std::size_t k = 1; k + 1 < cut.size(); ++k) {
+      const double area = 0.5 * std::abs((cut[k][0] - cut[0][0]) * (cut[k + 1][1] - cut[0][1]) - (cut[k][1] - cut[0][1]) * (cut[k + 1][0] - cut[0][0]));
+      flux += area * (cut[0][2] + cut[k][2] + cut[k + 1][2]) / 3;
+    }
+  }
+  return flux;
+}
+
 TEST(MillFluidRun, TheOutletPassesTheInflow)
 {
   // The same chamber with the paper's 0.24 m³/h through the inlet: the
   // chamber runs full on fixed nodes, so what comes in must go out; the
   // outlet's plug (FluidDomainSettings::plug_outflow) carries it out to
-  // round-off every step, and the volume does not change. A check of the
-  // plugs' bookkeeping through the run (both are set to a P1 flux), not of
-  // continuity inside the chamber (docs/mill-fluid.md).
+  // round-off every step, and the volume does not change (both plugs are
+  // set to a P1 flux: bookkeeping), and the flow carries the rate through
+  // the chamber between them (continuity, below).
   const auto dir = scratch_directory("mill_fluid_inflow") / "run";
   const ProcessResult r = run_millsim({"run", small_mill_fluid().string(), "--out", dir.string(), "--quiet", "--set",
                                        "fluid.inflow.rate=6.667e-5", "--set", "simulation.end_time=0.2", "--set",
@@ -240,6 +277,21 @@ TEST(MillFluidRun, TheOutletPassesTheInflow)
   EXPECT_NEAR(last_value(dir, "fluid_inflow_rate"), rate, 1e-9 * rate);  // the plug is scaled to its P1 flux
   EXPECT_NEAR(last_value(dir, "fluid_outflow_rate"), rate, 1e-9 * rate);  // a plug of the same P1 flux: round-off
   EXPECT_EQ(last_value(dir, "fluid_volume_change"), 0.0);
+  // Continuity between the two: the volume under any horizontal plane is
+  // fixed, so the flow through the plane is the inflow at every instant
+  // (below the disc, between disc and lid, near the lid; the last frame).
+  // The stabilised scheme holds continuity weakly (∫N_a∇·u plus its
+  // pressure term τ∇p), not as the P1 flux through a plane: on nodes
+  // 7.5 mm apart that defect is a few percent (measured +2.0%, +3.9% and
+  // −2.0%); 5% bounds it, and a plug or a continuity that is off by the
+  // rate itself fails.
+  io::Hdf5Handle results = io::open_hdf5_file((dir / "results.h5").string());
+  char frame[48];
+  std::snprintf(frame, sizeof frame, "frames/%06zu/fluid/", io::read_real_dataset(results.id(), "time").size() - 1);
+  const std::string last = frame;
+  const auto x = io::read_real_dataset(results.id(), last + "position"), u = io::read_real_dataset(results.id(), last + "velocity");
+  const auto tetrahedra = io::read_real_dataset(results.id(), last + "tetrahedra");
+  for (const double z : {0.015, 0.035, 0.045}) EXPECT_NEAR(flux_through_plane(x, u, tetrahedra, z), rate, 0.05 * rate) << "z = " << z;
 }
 
 TEST(MillFluidRun, ATimeStepBeyondTheConvectiveLimitIsStopped)
