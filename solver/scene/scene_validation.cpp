@@ -316,7 +316,15 @@ ResolvedScene resolve_scene(const std::string& file, const std::vector<std::stri
     throw InputError(InputIssue{file, static_cast<int>(e.location().line()), "", "", "expected valid TOML: " + reason});
   }
   std::set<std::string> overridden;
-  for (const auto& assignment : overrides) apply_override(root, assignment, overridden);
+  std::vector<InputIssue> malformed;  // every malformed --set, not only the first
+  for (const auto& assignment : overrides) {
+    try {
+      apply_override(root, assignment, overridden);
+    } catch (const InputError& e) {
+      malformed.insert(malformed.end(), e.issues().begin(), e.issues().end());
+    }
+  }
+  if (!malformed.empty()) throw InputError(malformed);
   return Validator(file, overridden).run(root);
 }
 

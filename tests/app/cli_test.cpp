@@ -63,6 +63,16 @@ TEST(Cli, SetOfOneOfTwoExclusiveKeysReplacesTheFilesOther)
   EXPECT_NE(both.err.find("--set: simulation.time_step_factor = 0.1: expected either"), std::string::npos) << both.err;
 }
 
+// One line per problem, for --set as for the file.
+TEST(Cli, EveryMalformedSetIsReported)
+{
+  const ProcessResult r = run_millsim({"check", demo_scene().string(), "--set", "simulation.time_step", "--set", "=3"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 2) << r.err;
+  EXPECT_NE(r.err.find("--set: simulation.time_step is missing"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("not '=3'"), std::string::npos) << r.err;
+}
+
 TEST(Cli, InfoReportsTheExecutionSpaceAndThreads)
 {
   const ProcessResult r = run_millsim({"info"}, "OMP_NUM_THREADS=2");

@@ -3,6 +3,7 @@
 // plates at y = 0 and y = H (no slip), free-slip planes at z = 0 and z = W,
 // so the flow is plane.
 
+#include "cross_law.hpp"
 #include "fluid_lattice.hpp"
 
 #include "geometry/alpha_mesh.hpp"
@@ -15,6 +16,8 @@
 
 namespace millsim::pfem {
 namespace {
+
+using millsim::testing::CrossLaw;
 
 using testing::driven_channel;
 using testing::FluidLattice;
@@ -186,28 +189,6 @@ TEST(ChannelFlow, ConvectionDominatedInflowIsStableBeyondTheGalerkinLimit)
     EXPECT_LT(nodes.velocity[a].x(), 1.6 * plug) << a;
   }
 }
-
-// The Cross law (paper Eq. 13), written out here rather than taken from
-// Fluid, with the shear rate at a given shear stress τ = μ(γ̇)·γ̇ found by
-// bisection on the rising branch (for n > 1 the stress peaks at
-// (λ·γ̇)^n = 1/(n − 1) and falls after it).
-struct CrossLaw {
-  double mu0, mu_inf, lambda, n;
-  double stress(double rate) const { return (mu_inf + (mu0 - mu_inf) / (1 + std::pow(lambda * rate, n))) * rate; }
-  double rate_at(double tau) const
-  {
-    double high = n > 1 ? std::pow(1 / (n - 1), 1 / n) / lambda : 1.0;
-    if (n <= 1)
-      while (stress(high) < tau) high *= 2;
-    if (stress(high) < tau) throw std::invalid_argument("stress above the Cross law's peak");
-    double low = 0;
-    for (int it = 0; it < 80; ++it) {  // 2^-80: below round-off
-      const double mid = 0.5 * (low + high);
-      (stress(mid) < tau ? low : high) = mid;
-    }
-    return 0.5 * (low + high);
-  }
-};
 
 // u(s) = ∫_s^b γ̇(τ(σ)) dσ, Simpson's rule on 400 intervals.
 double velocity_from_wall(const std::function<double(double)>& rate, double s, double b)

@@ -6,6 +6,7 @@
 // the infinitely long cylinders' Couette flow. The fluid torque on each
 // cylinder comes from the consistent wall reaction (solver/pfem/wall_load).
 
+#include "cross_law.hpp"
 #include "solver/pfem/revolved_chamber.hpp"
 #include "solver/pfem/wall_load.hpp"
 
@@ -123,14 +124,10 @@ TEST(TaylorCouette, NewtonianTorqueAndProfileFollowTheClosedForm)
 // R2. T found by bisection on Ω(T) = Ω1. The Cross law's stress rises
 // with γ̇ only up to a peak for n > 1 (up to λγ̇ ≈ 2.3 with the slurry's
 // n = 1.331): the test stays below it, where γ̇(τ) is one-valued.
-double couette_torque(const Fluid& fluid, double omega, double peak_rate)
+// The law is the tests' own (cross_law.hpp), not Fluid's viscosity.
+double couette_torque(const millsim::testing::CrossLaw& law, double omega)
 {
-  auto stress = [&](double rate) { return fluid.viscosity_at(rate) * rate; };
-  auto rate_at = [&](double tau) {
-    double lo = 0, hi = peak_rate;
-    for (int i = 0; i < 60; ++i) (stress(0.5 * (lo + hi)) < tau ? lo : hi) = 0.5 * (lo + hi);  // to 2^-60 of the peak rate
-    return 0.5 * (lo + hi);
-  };
+  const auto rate_at = [&](double tau) { return law.rate_at(tau); };
   auto speed = [&](double torque) {  // Simpson's rule on 2000 intervals
     const int m = 2000;
     const double dr = (outer_radius - inner_radius) / m;
@@ -142,7 +139,9 @@ double couette_torque(const Fluid& fluid, double omega, double peak_rate)
     }
     return sum * dr / 3;
   };
-  double lo = 0, hi = 2 * pi * inner_radius * inner_radius * height * stress(peak_rate);
+  // At most the peak stress at the inner wall, where the stress is largest
+  // (a hair below, so that round-off cannot put it past the peak).
+  double lo = 0, hi = (1 - 1e-12) * 2 * pi * inner_radius * inner_radius * height * law.stress(law.peak_rate());
   EXPECT_GT(speed(hi), omega) << "the speed needs shear rates beyond the stress peak";
   for (int i = 0; i < 60; ++i) (speed(0.5 * (lo + hi)) < omega ? lo : hi) = 0.5 * (lo + hi);
   return 0.5 * (lo + hi);
@@ -157,8 +156,7 @@ TEST(TaylorCouette, CrossSlurryTorqueFollowsTheOneDimensionalSolution)
   // it). Bound: the 2%.
   const Fluid slurry = Fluid::cross(1480.0, 1.498, 0.006, 0.579, 1.331);
   const double omega = 0.4;
-  const double peak_rate = std::pow(1 / (slurry.rate_index - 1), 1 / slurry.rate_index) / slurry.time_constant;
-  const double expected = couette_torque(slurry, omega, peak_rate);
+  const double expected = couette_torque(millsim::testing::CrossLaw{1.498, 0.006, 0.579, 1.331}, omega);
   // The same fluid taken as Newtonian at μ0 would need this torque:
   const double r1 = inner_radius, r2 = outer_radius;
   const double newtonian = 4 * pi * slurry.viscosity * height * r1 * r1 * r2 * r2 * omega / (r2 * r2 - r1 * r1);
