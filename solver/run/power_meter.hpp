@@ -28,6 +28,9 @@ public:
   struct Balance {
     double drive_work, absorbed_work, energy_change;
     double relative_error() const { return drive_work != 0 ? (absorbed_work + energy_change - drive_work) / drive_work : 0.0; }
+    // The share of the drive work that neither the absorbed work nor the
+    // energy change account for (a fluid's: what its stabilisation dissipated).
+    double unresolved_ratio() const { return -relative_error(); }
     // The media's energy change over the drive work. A window's mean power
     // stands for the steady state only when this is small: otherwise part of
     // the drive work went into spinning up the bed (or the bed's settling

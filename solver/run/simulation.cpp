@@ -40,25 +40,28 @@ namespace {
 // files), so no stale frame can be mistaken for this run's: its outputs, and
 // the temporaries of a write it was killed in (io::temporary_path_for names
 // them ".NAME.tmp.PID").
+// Removes the files in `folder` whose names match `names` (listed first,
+// removed after: no removal while the folder is read).
+void remove_matching(const fs::path& folder, const std::regex& names)
+{
+  std::vector<fs::path> stale;
+  for (const auto& entry : fs::directory_iterator(folder))
+    if (std::regex_match(entry.path().filename().string(), names)) stale.push_back(entry.path());
+  for (const auto& file : stale) fs::remove(file);
+}
+
 void prepare_directory(const fs::path& directory)
 {
   fs::create_directories(directory);
-  const std::vector<std::string> names{"summary.json", "timeseries.csv", "spectrum.csv", "results.h5", "results.xdmf", "scene.toml"};
-  for (const auto& name : names) fs::remove(directory / name);
-  for (const auto& entry : fs::directory_iterator(directory)) {
-    const std::string file = entry.path().filename().string();
-    for (const auto& name : names)
-      if (file.rfind("." + name + ".tmp.", 0) == 0) fs::remove(entry.path());
-  }
+  // Each output, or the temporary of one.
+  static const std::regex outputs(R"(\.?(summary\.json|timeseries\.csv|spectrum\.csv|results\.h5|results\.xdmf|scene\.toml)(\.tmp\.[0-9]+)?)");
+  remove_matching(directory, outputs);
   // The frames: frame_NNNNNN.h5 and their temporaries; files of the user's
   // own in frames/ stay, and so does the folder then.
   const fs::path frames = directory / "frames";
-  static const std::regex frame_file(R"(\.?frame_[0-9]+\.h5(\.tmp\.[0-9]+)?)");
+  static const std::regex frame_files(R"(\.?frame_[0-9]+\.h5(\.tmp\.[0-9]+)?)");
   if (fs::is_directory(frames)) {
-    std::vector<fs::path> stale;  // listed first, removed after: no removal while the folder is read
-    for (const auto& entry : fs::directory_iterator(frames))
-      if (std::regex_match(entry.path().filename().string(), frame_file)) stale.push_back(entry.path());
-    for (const auto& file : stale) fs::remove(file);
+    remove_matching(frames, frame_files);
     if (fs::is_empty(frames)) fs::remove(frames);
   }
 }
@@ -214,10 +217,10 @@ public:
       // stabilisation dissipated, and the power depends on the mesh by about
       // that much: beyond a tenth the run says so.
       constexpr double unresolved_warning = 0.1;
-      if (!dem_ && b.drive_work > 0 && -b.relative_error() > unresolved_warning)
+      if (!dem_ && b.drive_work > 0 && b.unresolved_ratio() > unresolved_warning)
         log_ << "millsim: warning: over the power window the viscous dissipation the mesh resolves and the fluid's kinetic energy "
                 "account for "
-             << 100 * (1 + b.relative_error())
+             << 100 * (1 - b.unresolved_ratio())
              << "% of the drive work; the rest is dissipated by the convection's stabilisation on a mesh too coarse for the flow, "
                 "so the power depends on the mesh by about that much (refine fluid.node_spacing; docs/mill-fluid.md)\n";
     }
@@ -469,7 +472,7 @@ private:
                             {"kinetic_energy_change_ratio", b.energy_change_ratio()},
                             {"window_steady", b.steady()},
                             {"viscous_dissipation_J", b.absorbed_work},
-                            {"unresolved_ratio", -b.relative_error()}};
+                            {"unresolved_ratio", b.unresolved_ratio()}};
     }
     if (!dem_) return;
     if (status == "completed") {

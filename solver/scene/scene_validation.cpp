@@ -233,10 +233,14 @@ private:
   std::vector<InputIssue> issues_;
 };
 
+// Plain names joined by dots (no empty segment).
 bool is_key_path(const std::string& path)
 {
-  if (path.empty() || path.front() == '.' || path.back() == '.' || path.find("..") != std::string::npos) return false;
-  return std::all_of(path.begin(), path.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'; });
+  std::istringstream segments(path + ".");  // the added dot makes an empty last segment (a.b.) show
+  std::string segment;
+  while (std::getline(segments, segment, '.'))
+    if (!is_plain_name(segment)) return false;
+  return true;
 }
 
 // "--set a.b.c=VALUE": VALUE is read as a TOML value; text that is not one

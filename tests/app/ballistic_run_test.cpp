@@ -25,9 +25,7 @@ TEST(BallisticRun, EveryFrameMatchesTheClosedForm)
   // ballistic.toml: v0 = (0.05, 0, 1) m/s, g = (0, 0, -9.81) m/s².
   const double v0[3] = {0.05, 0.0, 1.0}, g[3] = {0.0, 0.0, -9.81};
   for (std::size_t f = 0; f < times.size(); ++f) {
-    char path[64];
-    std::snprintf(path, sizeof path, "frames/%06zu/particles/position", f);
-    const auto x = io::read_real_dataset(results.id(), path);
+    const auto x = io::read_real_dataset(results.id(), frame_dataset(f, "particles/position"));
     ASSERT_EQ(x.size(), x0.size());
     const double t = times[f];
     for (std::size_t i = 0; i < x.size(); ++i) {

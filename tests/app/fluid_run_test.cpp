@@ -286,11 +286,10 @@ TEST(MillFluidRun, TheOutletPassesTheInflow)
   // −2.0%); 5% bounds it, and a plug or a continuity that is off by the
   // rate itself fails.
   io::Hdf5Handle results = io::open_hdf5_file((dir / "results.h5").string());
-  char frame[48];
-  std::snprintf(frame, sizeof frame, "frames/%06zu/fluid/", io::read_real_dataset(results.id(), "time").size() - 1);
-  const std::string last = frame;
-  const auto x = io::read_real_dataset(results.id(), last + "position"), u = io::read_real_dataset(results.id(), last + "velocity");
-  const auto tetrahedra = io::read_real_dataset(results.id(), last + "tetrahedra");
+  const std::size_t last = io::read_real_dataset(results.id(), "time").size() - 1;
+  const auto x = io::read_real_dataset(results.id(), frame_dataset(last, "fluid/position"));
+  const auto u = io::read_real_dataset(results.id(), frame_dataset(last, "fluid/velocity"));
+  const auto tetrahedra = io::read_real_dataset(results.id(), frame_dataset(last, "fluid/tetrahedra"));
   for (const double z : {0.015, 0.035, 0.045}) EXPECT_NEAR(flux_through_plane(x, u, tetrahedra, z), rate, 0.05 * rate) << "z = " << z;
 }
 

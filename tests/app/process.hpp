@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -66,6 +67,15 @@ inline std::filesystem::path write_text(const std::filesystem::path& file, const
 {
   std::ofstream(file) << text;
   return file;
+}
+
+// The path in results.h5 of a dataset of output `frame`, e.g.
+// frame_dataset(3, "particles/position") = "frames/000003/particles/position".
+inline std::string frame_dataset(std::size_t frame, const std::string& dataset)
+{
+  char index[24];
+  std::snprintf(index, sizeof index, "%06zu", frame);
+  return "frames/" + std::string(index) + "/" + dataset;
 }
 
 inline std::filesystem::path demo_scene() { return std::filesystem::path(MILLSIM_SOURCE_DIR) / "scenes" / "demo.toml"; }

@@ -29,8 +29,7 @@ void expect_same_trajectories(const fs::path& a, const fs::path& b)
   ASSERT_GT(times.size(), 2u);
   for (std::size_t f = 0; f < times.size(); ++f) {
     for (const char* field : {"position", "velocity", "angular_velocity"}) {
-      char path[96];
-      std::snprintf(path, sizeof path, "frames/%06zu/particles/%s", f, field);
+      const std::string path = frame_dataset(f, std::string("particles/") + field);
       EXPECT_EQ(io::read_real_dataset(ra.id(), path), io::read_real_dataset(rb.id(), path)) << path;
     }
   }

@@ -19,9 +19,7 @@ namespace fs = std::filesystem;
 std::vector<double> frame_field(const fs::path& run, std::size_t frame, const std::string& field)
 {
   io::Hdf5Handle results = io::open_hdf5_file((run / "results.h5").string());
-  char path[96];
-  std::snprintf(path, sizeof path, "frames/%06zu/particles/%s", frame, field.c_str());
-  return io::read_real_dataset(results.id(), path);
+  return io::read_real_dataset(results.id(), frame_dataset(frame, "particles/" + field));
 }
 
 std::size_t frame_count(const fs::path& run)

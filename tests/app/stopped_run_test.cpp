@@ -239,9 +239,7 @@ TEST(StoppedRun, InterruptedItEndsWithTheStepItWasStoppedAt)
     EXPECT_LT(distance_from_flight(results, static_cast<long>(steps.size()) - 1), flight_tolerance);
     // Its velocities are those of that step too (v0 + g·t; the integrator
     // may hold them half a step behind between outputs).
-    char path[64];
-    std::snprintf(path, sizeof path, "frames/%06zu/particles/velocity", steps.size() - 1);
-    const auto v = io::read_real_dataset(results.id(), path);
+    const auto v = io::read_real_dataset(results.id(), frame_dataset(steps.size() - 1, "particles/velocity"));
     ASSERT_EQ(v.size(), 15000u * 3);
     const double v_end[3] = {0.05, 0.0, 1.0 - 9.81 * step * 1e-4};
     for (std::size_t i = 0; i < v.size(); ++i) EXPECT_NEAR(v[i], v_end[i % 3], 1e-12) << "velocity value " << i;  // round-off of ≤ 2000 kicks
