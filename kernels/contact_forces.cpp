@@ -1,5 +1,6 @@
 #include "contact_forces.hpp"
 #include "contact_sums.hpp"
+#include "prefetch.hpp"
 #include "sorted_lists.hpp"
 
 #include <cmath>
@@ -27,6 +28,22 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
   const Real log_lowest = std::log10(spectrum.lowest_energy);
   const Real bins_per_decade = spectrum.bins_per_decade;
   const int last_bin = static_cast<int>(counts.extent(0)) - 1;
+  const int cell_count = static_cast<int>(cell_start.extent(0)) - 1;
+  // Host sweeps (units of whole z layers) go a row of cells at a time; a
+  // unit of the GPU's colouring is one cell.
+  const int row_cells = colouring.layers ? colouring.nx : 1;
+  const int layer_cells = colouring.nx * colouring.ny;
+  // The rows the pairs of cells [first, last) may read or add to (prefetch.hpp).
+  const auto prefetch_cells = KOKKOS_LAMBDA(const int first, const int last)
+  {
+    if (first >= cell_count) return;
+    const int from = cell_start(first), to = cell_start(last < cell_count ? last : cell_count);
+    prefetch_rows<PrefetchFor::reading>(x, from, to);
+    prefetch_rows<PrefetchFor::reading>(v, from, to);
+    prefetch_rows<PrefetchFor::reading>(w, from, to);
+    prefetch_rows<PrefetchFor::writing>(force, from, to);
+    prefetch_rows<PrefetchFor::writing>(torque, from, to);
+  };
 
   Kokkos::parallel_for(
       "millsim::clear_contact_forces", range(state.size()), KOKKOS_LAMBDA(const int i) {
@@ -41,76 +58,90 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
         KOKKOS_LAMBDA(const int q, ContactSums& acc) {
           int first_cell, last_cell;
           colouring.unit(colour, q, first_cell, last_cell);
-          for (int i = cell_start(first_cell); i < cell_start(last_cell); ++i) {
-            const Vec3 x_i = row(x, i), v_i = row(v, i), w_i = row(w, i);
-            const Real r_i = x(i, 3);
-            const int material_i = material(i);
-            const SolidMaterial solid_i = solids(material_i);
-            const Real m_i = solid_i.mass(r_i), s_i = solid_i.stiffness_factor(r_i);
-            Vec3 f{0, 0, 0}, t{0, 0, 0};
-            const int slot_end = offsets(i + 1);
-            for (int s = offsets(i); s < slot_end; ++s) {
-              PairSlot& slot = slots(s);
-              const int j = slot.partner();
-              // Position and radius of the partner come in one 32-byte row.
-              const Vec3 d = x_i - row(x, j);
-              const Real r_j = x(j, 3);
-              const Real reach = r_i + r_j;
-              const Real distance2 = dot(d, d);
-              // Most listed pairs are within the skin but apart: decide on the
-              // squared distance, and touch their history only if they were in contact.
-              if (!(distance2 < reach * reach) || distance2 == 0) {
-                if (slot.touching()) {
-                  slot.set_touching(false);
-                  for (int k = 0; k < 3; ++k) slot.spring[k] = 0;
-                }
-                continue;
-              }
-              const Real distance = math::sqrt(distance2);
-              const Real overlap = reach - distance;
-              // m* = m_i m_j/(m_i + m_j) and k_n = s_i s_j/(s_i + s_j) (series
-              // springs) with one division between them.
-              const int material_j = material(j);
-              const SolidMaterial& solid_j = solids(material_j);
-              const Real m_j = solid_j.mass(r_j), s_j = solid_j.stiffness_factor(r_j);
-              const Real m_sum = m_i + m_j, s_sum = s_i + s_j;
-              const Real inverse = 1 / (m_sum * s_sum);
-              ContactGeometry g;
-              g.normal = (1 / distance) * d;
-              g.overlap = overlap;
-              g.effective_mass = m_i * m_j * s_sum * inverse;
-              g.radius_i = r_i;
-              g.radius_j = r_j;
-              g.inertia_i = sphere_inertia(m_i, r_i);
-              g.inertia_j = sphere_inertia(m_j, r_j);
-              const Real k_n = s_i * s_j * m_sum * inverse;
-              Vec3 xi{slot.spring[0], slot.spring[1], slot.spring[2]};
-              const ContactResult r =
-                  linear_contact(law_parameters(pairs(material_i, material_j), k_n), g, v_i, w_i, row(v, j), row(w, j), dt, xi);
-              slot.spring[0] = static_cast<float>(xi.x);
-              slot.spring[1] = static_cast<float>(xi.y);
-              slot.spring[2] = static_cast<float>(xi.z);
-              f = f + r.force;
-              t = t + r.torque_i;
-              // Newton's third law. No other thread writes to j: the colouring.
-              add_to_row(force, j, -r.force);
-              add_to_row(torque, j, r.torque_j);
-              // Impact: the first step of overlap.
-              if (!slot.touching()) {
-                const Real energy = Real(0.5) * g.effective_mass * r.normal_velocity * r.normal_velocity;
-                const Real position = energy > 0 ? (math::log10(energy) - log_lowest) * bins_per_decade : Real(-1);
-                if (position >= 0) {  // below the lowest edge: not counted (paper: lower limit 1e-15 J)
-                  const int bin = position < last_bin ? static_cast<int>(position) : last_bin;
-                  // atomic_add, not atomic_increment: Kokkos 4 deprecates the latter (kept only
-                  // with KOKKOS_ENABLE_DEPRECATED_CODE_4) and Kokkos 5 removes it.
-                  Kokkos::atomic_add(&counts(bin), 1LL);
-                }
-              }
-              slot.set_touching(true);
-              acc.record_overlap(overlap, r_i < r_j ? r_i : r_j, i, r.absorbed_power * dt);
+          // A cell row's partners are in its own row and the next one, and in
+          // three rows of the next layer (the half stencil, contact_search.cpp):
+          // the rows the next cell row adds to these are asked for while this
+          // one is swept.
+          if (colouring.layers) {
+            prefetch_cells(first_cell + row_cells, first_cell + 2 * row_cells);
+            prefetch_cells(first_cell + layer_cells, first_cell + layer_cells + 2 * row_cells);
+          }
+          for (int row_cell = first_cell; row_cell < last_cell; row_cell += row_cells) {
+            if (colouring.layers) {
+              prefetch_cells(row_cell + 2 * row_cells, row_cell + 3 * row_cells);
+              prefetch_cells(row_cell + layer_cells + 2 * row_cells, row_cell + layer_cells + 3 * row_cells);
             }
-            add_to_row(force, i, f);
-            add_to_row(torque, i, t);
+            for (int i = cell_start(row_cell); i < cell_start(row_cell + row_cells); ++i) {
+              const Vec3 x_i = row(x, i), v_i = row(v, i), w_i = row(w, i);
+              const Real r_i = x(i, 3);
+              const int material_i = material(i);
+              const SolidMaterial solid_i = solids(material_i);
+              const Real m_i = solid_i.mass(r_i), s_i = solid_i.stiffness_factor(r_i);
+              Vec3 f{0, 0, 0}, t{0, 0, 0};
+              const int slot_end = offsets(i + 1);
+              for (int s = offsets(i); s < slot_end; ++s) {
+                PairSlot& slot = slots(s);
+                const int j = slot.partner();
+                // Position and radius of the partner come in one 32-byte row.
+                const Vec3 d = x_i - row(x, j);
+                const Real r_j = x(j, 3);
+                const Real reach = r_i + r_j;
+                const Real distance2 = dot(d, d);
+                // Most listed pairs are within the skin but apart: decide on the
+                // squared distance, and touch their history only if they were in contact.
+                if (!(distance2 < reach * reach) || distance2 == 0) {
+                  if (slot.touching()) {
+                    slot.set_touching(false);
+                    for (int k = 0; k < 3; ++k) slot.spring[k] = 0;
+                  }
+                  continue;
+                }
+                const Real distance = math::sqrt(distance2);
+                const Real overlap = reach - distance;
+                // m* = m_i m_j/(m_i + m_j) and k_n = s_i s_j/(s_i + s_j) (series
+                // springs) with one division between them.
+                const int material_j = material(j);
+                const SolidMaterial& solid_j = solids(material_j);
+                const Real m_j = solid_j.mass(r_j), s_j = solid_j.stiffness_factor(r_j);
+                const Real m_sum = m_i + m_j, s_sum = s_i + s_j;
+                const Real inverse = 1 / (m_sum * s_sum);
+                ContactGeometry g;
+                g.normal = (1 / distance) * d;
+                g.overlap = overlap;
+                g.effective_mass = m_i * m_j * s_sum * inverse;
+                g.radius_i = r_i;
+                g.radius_j = r_j;
+                g.inertia_i = sphere_inertia(m_i, r_i);
+                g.inertia_j = sphere_inertia(m_j, r_j);
+                const Real k_n = s_i * s_j * m_sum * inverse;
+                Vec3 xi{slot.spring[0], slot.spring[1], slot.spring[2]};
+                const ContactResult r =
+                    linear_contact(law_parameters(pairs(material_i, material_j), k_n), g, v_i, w_i, row(v, j), row(w, j), dt, xi);
+                slot.spring[0] = static_cast<float>(xi.x);
+                slot.spring[1] = static_cast<float>(xi.y);
+                slot.spring[2] = static_cast<float>(xi.z);
+                f = f + r.force;
+                t = t + r.torque_i;
+                // Newton's third law. No other thread writes to j: the colouring.
+                add_to_row(force, j, -r.force);
+                add_to_row(torque, j, r.torque_j);
+                // Impact: the first step of overlap.
+                if (!slot.touching()) {
+                  const Real energy = Real(0.5) * g.effective_mass * r.normal_velocity * r.normal_velocity;
+                  const Real position = energy > 0 ? (math::log10(energy) - log_lowest) * bins_per_decade : Real(-1);
+                  if (position >= 0) {  // below the lowest edge: not counted (paper: lower limit 1e-15 J)
+                    const int bin = position < last_bin ? static_cast<int>(position) : last_bin;
+                    // atomic_add, not atomic_increment: Kokkos 4 deprecates the latter (kept only
+                    // with KOKKOS_ENABLE_DEPRECATED_CODE_4) and Kokkos 5 removes it.
+                    Kokkos::atomic_add(&counts(bin), 1LL);
+                  }
+                }
+                slot.set_touching(true);
+                acc.record_overlap(overlap, r_i < r_j ? r_i : r_j, i, r.absorbed_power * dt);
+              }
+              add_to_row(force, i, f);
+              add_to_row(torque, i, t);
+            }
           }
         },
         Kokkos::Sum<ContactSums>(sums));

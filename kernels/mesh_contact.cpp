@@ -1,6 +1,7 @@
 #include "mesh_contact.hpp"
 
 #include "contact_sums.hpp"
+#include "prefetch.hpp"
 #include "sorted_lists.hpp"
 
 namespace millsim {
@@ -148,12 +149,28 @@ MeshContactSummary mesh_contact_forces(const ParticleState& state, MeshWalls& wa
   const int triangles = walls.triangle_count();
   const int edges = walls.edge_count;
   const Real wear_coefficient = walls.wear_coefficient;
+  const int candidate_count = contacts.count();
+  // The candidates lie scattered over the particles' index range: a later
+  // candidate's rows are asked for this far ahead (prefetch.hpp), its
+  // velocity, spin, force and torque only if it touched a mesh in the step
+  // before. 8: 4 and 16 measured the same on the full-size HIG5.
+  constexpr int prefetch_distance = 8;
 
   MeshSums sums;
   Kokkos::parallel_reduce(
-      "millsim::mesh_contact_forces", range(contacts.count()),
+      "millsim::mesh_contact_forces", range(candidate_count),
       KOKKOS_LAMBDA(const int q, MeshSums& acc) {
         const int i = candidates(q);
+        if (MILLSIM_PREFETCH && q + prefetch_distance < candidate_count) {
+          const int later = candidates(q + prefetch_distance);
+          prefetch_rows<PrefetchFor::reading>(x, later, later + 1);
+          if (history(q + prefetch_distance, 0).feature != -1) {
+            prefetch_rows<PrefetchFor::reading>(v, later, later + 1);
+            prefetch_rows<PrefetchFor::reading>(w, later, later + 1);
+            prefetch_rows<PrefetchFor::writing>(force, later, later + 1);
+            prefetch_rows<PrefetchFor::writing>(torque, later, later + 1);
+          }
+        }
         const Vec3 x_i = row(x, i);
         const Real r_i = x(i, 3);
 
