@@ -178,7 +178,11 @@ MeshContactSummary mesh_contact_forces(const ParticleState& state, MeshWalls& wa
         Candidate found[max_candidates];
         int count = 0;
         const unsigned near = footprint.parts_near(x_i);
-        if (near == 0) return;  // no wall within twice the reach: no contact, no history (RevolvedFootprint)
+        if (near == 0) {  // no wall within the reach and the skin: no contact (RevolvedFootprint)
+          if (history(q, 0).feature != -1)
+            for (int k = 0; k < mesh_contacts_per_particle; ++k) history(q, k).feature = -1;
+          return;
+        }
         for (int p = 0; p < part_count && (near >> p) != 0; ++p) {  // none left: done (most particles: at once)
           if (!((near >> p) & 1u)) continue;
           const MeshPart& part = parts(p);

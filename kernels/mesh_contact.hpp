@@ -64,12 +64,12 @@ struct MeshPart {
 // Where the parts that turn about one common axis (or stand still) can be
 // touched, in coordinates the rotation leaves unchanged: the axial coordinate
 // along that axis and the squared distance from it. Cell (a, b) carries bit p
-// when a point in it may lie within twice the largest radius of a triangle
-// of part p, so a particle in a cell without bits skips those parts before
-// any rotation or bin lookup (most particles of a mill are far from every
-// wall), and with none near at all, its contact history too: it was out of
-// reach in the step before unless it moved more than its radius in a step.
-// Parts about another axis are `loose_parts`, tested by their own reach.
+// when a point in it may lie within the largest radius and the contact
+// search's skin of a triangle of part p, so a particle in a cell without bits
+// skips those parts before any rotation or bin lookup (most particles of a
+// mill are far from every wall), and with none near at all, it has no mesh
+// contact and only its history to clear. Parts about another axis are
+// `loose_parts`, tested by their own reach.
 struct RevolvedFootprint {
   Vec3 axis_point{0, 0, 0};  // m
   Vec3 axis{0, 0, 1};        // unit

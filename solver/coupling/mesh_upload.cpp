@@ -72,17 +72,16 @@ Real least_distance_from_axis(const Vec3& q0, const Vec3& q1, const Vec3& q2)
 // corners' largest distance from the axis (the distance from a line is
 // convex) and at least least_distance_from_axis; both ranges grown by the
 // reach, where a sphere of that radius can touch it (the distance from a
-// line changes no faster than the point moves), and by the larger of the
-// reach and the skin beyond it: a particle out of the footprint at a rebuild
-// of the contact search cannot reach a part before the next one (it moves
-// less than half the skin), so MeshContacts lists only those in it; and one
-// out of it in a step was out of reach in the step before too unless it
-// moved more than its radius in one step, so it has no contact history to
-// clear (mesh_contact_forces skips it whole).
+// line changes no faster than the point moves), and by the skin beyond it:
+// a particle out of the footprint at a rebuild of the contact search cannot
+// reach a part before the next one (it moves less than half the skin), so
+// MeshContacts lists only those in it. (Grown by twice the reach when the
+// skin was smaller, as before the twenty-fifth session, the footprint held
+// 1.5 times as many beads of the full-size HIG5: docs/performance.md.)
 RevolvedFootprint revolved_footprint(const std::vector<MeshPartInput>& parts, const std::vector<std::size_t>& first_triangle,
                                      const View<Real* [12]>::host_mirror_type& corners, Real reach, Real skin)
 {
-  const Real grown = reach + std::max(reach, skin);
+  const Real grown = reach + skin;
   RevolvedFootprint f;
   std::size_t shared = 0;
   while (shared < parts.size() && !parts[shared].turns) ++shared;

@@ -1,7 +1,7 @@
 // The rotation-invariant footprint of the mesh parts (kernels/mesh_contact.hpp,
-// built by solver/coupling/mesh_upload): every point within twice the reach
-// of a triangle of a part must name that part (the contact's reach and one
-// to spare: a particle that names no part skips its history), checked by
+// built by solver/coupling/mesh_upload): every point within the reach and
+// the skin of a triangle of a part must name that part (a particle listed at
+// a rebuild moves less than half the skin before the next), checked by
 // brute force over every triangle; and the points far from every wall name
 // none, which is what the footprint is for.
 
@@ -53,12 +53,12 @@ double distance_to(const geometry::TriangleMesh& mesh, const Vec3& x)
   return nearest;
 }
 
-// Whether every point within reach + max(reach, skin) of a part is in the
+// Whether every point within reach + skin of a part is in the
 // part's footprint, over random points, half of them drawn near a surface (a
 // vertex moved by up to five times the reach) where the answer matters.
 void expect_footprint_covers(const Parts& p, const RevolvedFootprint& f, Real reach, Real skin)
 {
-  const Real grown = reach + std::max(reach, skin);
+  const Real grown = reach + skin;
   std::mt19937_64 random(7);
   std::uniform_real_distribution<double> unit(0, 1), jitter(-5 * reach, 5 * reach);
   long long near_count = 0;
@@ -82,11 +82,11 @@ void expect_footprint_covers(const Parts& p, const RevolvedFootprint& f, Real re
   EXPECT_GT(near_count, 1000);  // the draw reached the surfaces
 }
 
-TEST(RevolvedFootprint, EveryPointWithinTwiceTheReachOrTheReachAndSkinOfAPartNamesIt)
+TEST(RevolvedFootprint, EveryPointWithinTheReachAndTheSkinOfAPartNamesIt)
 {
   const Parts p = hig5_parts();
   const Real reach = 0.0015;
-  // A skin of three radii (skin_ratio 3) reaches beyond the second radius.
+  // A skin of three radii (skin_ratio 3), and the default 0.3.
   expect_footprint_covers(p, upload_mesh_walls(p.inputs, reach, 3 * reach, 0).footprint, reach, 3 * reach);
   const MeshWalls walls = upload_mesh_walls(p.inputs, reach, 0.3 * reach, 0);
   const RevolvedFootprint& f = walls.footprint;
