@@ -75,9 +75,9 @@ Real least_distance_from_axis(const Vec3& q0, const Vec3& q1, const Vec3& q2)
 // line changes no faster than the point moves), and by the skin beyond it:
 // a particle out of the footprint at a rebuild of the contact search cannot
 // reach a part before the next one (it moves less than half the skin), so
-// MeshContacts lists only those in it. (Grown by twice the reach when the
-// skin was smaller, as before the twenty-fifth session, the footprint held
-// 1.5 times as many beads of the full-size HIG5: docs/performance.md.)
+// MeshContacts lists only those in it. (Grown by twice the reach where the
+// skin was smaller, as before the twenty-fifth session, it listed 1.7 times
+// as many beads of the full-size HIG5: docs/performance.md.)
 RevolvedFootprint revolved_footprint(const std::vector<MeshPartInput>& parts, const std::vector<std::size_t>& first_triangle,
                                      const View<Real* [12]>::host_mirror_type& corners, Real reach, Real skin)
 {
