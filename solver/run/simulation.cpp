@@ -36,10 +36,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Removes what an earlier run left in the directory (only millsim's own
-// files), so no stale frame can be mistaken for this run's: its outputs, and
-// the temporaries of a write it was killed in (io::temporary_path_for names
-// them ".NAME.tmp.PID").
 // Removes the files in `folder` whose names match `names` (listed first,
 // removed after: no removal while the folder is read).
 void remove_matching(const fs::path& folder, const std::regex& names)
@@ -50,6 +46,10 @@ void remove_matching(const fs::path& folder, const std::regex& names)
   for (const auto& file : stale) fs::remove(file);
 }
 
+// Removes what an earlier run left in the directory (only millsim's own
+// files), so no stale frame can be mistaken for this run's: its outputs, and
+// the temporaries of a write it was killed in (io::temporary_path_for names
+// them ".NAME.tmp.PID").
 void prepare_directory(const fs::path& directory)
 {
   fs::create_directories(directory);
