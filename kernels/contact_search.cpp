@@ -1,7 +1,5 @@
 #include "contact_search.hpp"
 
-#include <Kokkos_Sort.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -61,9 +59,15 @@ struct CellIndexer {
   KOKKOS_INLINE_FUNCTION int cell(int ix, int iy, int iz) const { return ix + nx * (iy + ny * iz); }
 };
 
-// Calls visit(j) for every particle j > i within contact distance plus skin
-// of particle i. Particles are sorted by cell, so those are in i's cell after
-// i and in the later of the 27 cells around it, scanned in a fixed order.
+// Calls visit(j, near) for every particle j > i in the cells around particle
+// i, `near` telling whether j is within contact distance plus skin of i: a
+// value, not a branch, so that the callers count and store without a jump
+// that the random outcome would mispredict. Particles are sorted by cell, so
+// those are in i's cell after i and in the later of the 27 cells around it.
+// The three cells of a row
+// (along x) hold consecutive indices, so each row is one index range: the
+// rows y ≥ iy of i's layer and y = iy − 1 .. iy + 1 of the next, scanned in
+// that order (earlier cells of i's own row hold only j < i).
 struct LaterNeighbours {
   CellIndexer indexer;
   View<Real* [4]> x;  // x, y, z, radius
@@ -74,23 +78,19 @@ struct LaterNeighbours {
   KOKKOS_INLINE_FUNCTION void operator()(const int i, Visit&& visit) const
   {
     bool out = false;
-    const int ix = indexer.axis(x(i, 0), indexer.lower0, indexer.nx, out);
-    const int iy = indexer.axis(x(i, 1), indexer.lower1, indexer.ny, out);
-    const int iz = indexer.axis(x(i, 2), indexer.lower2, indexer.nz, out);
-    const int own = indexer.cell(ix, iy, iz);
-    for (int cz = iz; cz <= iz + 1; ++cz) {
-      if (cz >= indexer.nz) continue;
-      for (int cy = iy - 1; cy <= iy + 1; ++cy) {
+    const Real x_i = x(i, 0), y_i = x(i, 1), z_i = x(i, 2), r_i = x(i, 3);
+    const int ix = indexer.axis(x_i, indexer.lower0, indexer.nx, out);
+    const int iy = indexer.axis(y_i, indexer.lower1, indexer.ny, out);
+    const int iz = indexer.axis(z_i, indexer.lower2, indexer.nz, out);
+    const int cx_lo = ix > 0 ? ix - 1 : 0, cx_hi = ix + 1 < indexer.nx ? ix + 1 : ix;
+    for (int cz = iz; cz <= iz + 1 && cz < indexer.nz; ++cz) {
+      for (int cy = cz == iz ? iy : iy - 1; cy <= iy + 1; ++cy) {
         if (cy < 0 || cy >= indexer.ny) continue;
-        for (int cx = ix - 1; cx <= ix + 1; ++cx) {
-          if (cx < 0 || cx >= indexer.nx) continue;
-          const int c = indexer.cell(cx, cy, cz);
-          if (c < own) continue;  // earlier cells hold only j < i
-          for (int j = c == own ? i + 1 : cell_start(c); j < cell_start(c + 1); ++j) {
-            const Real dx = x(i, 0) - x(j, 0), dy = x(i, 1) - x(j, 1), dz = x(i, 2) - x(j, 2);
-            const Real reach = x(i, 3) + x(j, 3) + skin;
-            if (dx * dx + dy * dy + dz * dz < reach * reach) visit(j);
-          }
+        const int first = cell_start(indexer.cell(cx_lo, cy, cz)), last = cell_start(indexer.cell(cx_hi, cy, cz) + 1);
+        for (int j = first > i ? first : i + 1; j < last; ++j) {
+          const Real dx = x_i - x(j, 0), dy = y_i - x(j, 1), dz = z_i - x(j, 2);
+          const Real reach = r_i + x(j, 3) + skin;
+          visit(j, dx * dx + dy * dy + dz * dz < reach * reach);
         }
       }
     }
@@ -111,11 +111,13 @@ KOKKOS_INLINE_FUNCTION typename Field::reference_type element(const Field& field
   }
 }
 
-// `count` values of type T laid over the search's scratch memory.
+// `count` values of type T laid over the search's scratch memory, from its
+// `first` value of that type on.
 template <class T>
-Kokkos::View<T*, DeviceType, Kokkos::MemoryTraits<Kokkos::Unmanaged>> in_scratch(const View<Real* [2]>& scratch, std::size_t count)
+Kokkos::View<T*, DeviceType, Kokkos::MemoryTraits<Kokkos::Unmanaged>> in_scratch(const View<Real* [2]>& scratch, std::size_t count,
+                                                                                 std::size_t first = 0)
 {
-  return Kokkos::View<T*, DeviceType, Kokkos::MemoryTraits<Kokkos::Unmanaged>>(reinterpret_cast<T*>(scratch.data()), count);
+  return Kokkos::View<T*, DeviceType, Kokkos::MemoryTraits<Kokkos::Unmanaged>>(reinterpret_cast<T*>(scratch.data()) + first, count);
 }
 
 // Reorders field (rank 1 or 2) by permutation (new index → old index)
@@ -208,44 +210,53 @@ int ContactSearch::rebuild(ParticleState& state)
   const CellIndexer indexer(grid_);
   const auto x = state.position;
 
-  // 1. Key = cell << 32 | index: a total order, so the sort (and with it every
-  //    later result) is the same on any thread count or backend.
-  const auto keys = in_scratch<std::uint64_t>(scratch_, static_cast<std::size_t>(n));
+  // 1. A counting sort by cell: each particle's cell, the count of every
+  //    cell, their running sum (cell_start(c) = end of cell c), then each
+  //    particle placed by counting its cell's end down. Within a cell the
+  //    atomics leave the order to the threads' timing, so each cell's few
+  //    particles are then put back in index order: the order (and with it
+  //    every later result) is by cell, then index, on any thread count or
+  //    backend.
+  const auto cell_of = in_scratch<int>(scratch_, static_cast<std::size_t>(n));
+  const auto cell_start = cell_start_;
+  const int cells = grid_.cell_count();
+  Kokkos::deep_copy(cell_start, 0);
   int outside = 0;
   Kokkos::parallel_reduce(
-      "millsim::cell_keys", range(n),
+      "millsim::cell_counts", range(n),
       KOKKOS_LAMBDA(const int i, int& count) {
         bool out = false;
         const int ix = indexer.axis(x(i, 0), indexer.lower0, indexer.nx, out);
         const int iy = indexer.axis(x(i, 1), indexer.lower1, indexer.ny, out);
         const int iz = indexer.axis(x(i, 2), indexer.lower2, indexer.nz, out);
         if (out) ++count;
-        keys(i) = (static_cast<std::uint64_t>(indexer.cell(ix, iy, iz)) << 32) | static_cast<std::uint64_t>(i);
+        const int c = indexer.cell(ix, iy, iz);
+        cell_of(i) = c;
+        Kokkos::atomic_add(&cell_start(c), 1);
       },
       outside);
-  Kokkos::sort(keys);
+  Kokkos::parallel_scan(
+      "millsim::cell_ends", Kokkos::RangePolicy<ExecutionSpace>(0, cells + 1), KOKKOS_LAMBDA(const int c, int& sum, const bool final) {
+        sum += c < cells ? cell_start(c) : 0;
+        if (final) cell_start(c) = sum;
+      });
   const auto permutation = permutation_;
   Kokkos::parallel_for(
-      "millsim::permutation", range(n), KOKKOS_LAMBDA(const int i) { permutation(i) = static_cast<int>(keys(i) & 0xffffffffu); });
-
-  // 2. Cell ranges: particles of cell c are cell_start(c) .. cell_start(c+1)-1,
-  //    found by binary search in the sorted keys (empty cells give empty ranges).
-  const auto cell_start = cell_start_;
-  const int cells = grid_.cell_count();
+      "millsim::cell_scatter", range(n), KOKKOS_LAMBDA(const int i) {
+        permutation(Kokkos::atomic_fetch_sub(&cell_start(cell_of(i)), 1) - 1) = i;
+      });
   Kokkos::parallel_for(
-      "millsim::cell_start", Kokkos::RangePolicy<ExecutionSpace>(0, cells + 1), KOKKOS_LAMBDA(const int c) {
-        int lo = 0, hi = n;  // first i with cell(i) >= c
-        while (lo < hi) {
-          const int mid = lo + (hi - lo) / 2;
-          if (static_cast<int>(keys(mid) >> 32) < c)
-            lo = mid + 1;
-          else
-            hi = mid;
+      "millsim::cell_order", Kokkos::RangePolicy<ExecutionSpace>(0, cells), KOKKOS_LAMBDA(const int c) {
+        const int first = cell_start(c), last = cell_start(c + 1);
+        for (int k = first + 1; k < last; ++k) {  // insertion sort: a cell holds a few particles
+          const int p = permutation(k);
+          int m = k;
+          for (; m > first && permutation(m - 1) > p; --m) permutation(m) = permutation(m - 1);
+          permutation(m) = p;
         }
-        cell_start(c) = lo;
       });
 
-  // 3. Reorder every per-particle field (the keys in the scratch are no
+  // 2. Reorder every per-particle field (the cells in the scratch are no
   //    longer needed).
   permute(state.position, scratch_, permutation);
   permute(state.velocity, scratch_, permutation);
@@ -253,10 +264,11 @@ int ContactSearch::rebuild(ParticleState& state)
   permute(state.material, scratch_, permutation);
   permute(state.id, scratch_, permutation);
 
-  // 4. Set aside the history of the pairs in contact (old order): a pair out
+  // 3. Set aside the history of the pairs in contact (old order): a pair out
   //    of contact has a zero spring, so only these carry anything over.
   const NeighborList old = current_;
-  // Their offsets go in the scratch, free from here until step 5 is done.
+  // Their offsets go in the scratch, free from here until step 5 is done
+  // (which puts the inverse permutation after them).
   const auto carried_offsets = in_scratch<int>(scratch_, static_cast<std::size_t>(n) + 1);
   int carried_total = 0;
   Kokkos::parallel_scan(
@@ -281,16 +293,16 @@ int ContactSearch::rebuild(ParticleState& state)
           if (old.slots(o).touching()) carried(to++) = old.slots(o);
       });
 
-  // 5. Neighbour list: count, prefix sum, fill (over the old list's memory).
+  // 4. Neighbour list: count, prefix sum, fill (over the old list's memory).
   const Real skin = skin_;
-  // The counts go straight into the offsets (the old ones were used up in 4),
+  // The counts go straight into the offsets (the old ones were used up in 3),
   // and the scan turns them into offsets in place.
   const auto counts = current_.offsets;
   const LaterNeighbours for_each_candidate{indexer, x, cell_start, skin};
   Kokkos::parallel_for(
       "millsim::neighbor_count", range(n), KOKKOS_LAMBDA(const int i) {
         int count = 0;
-        for_each_candidate(i, [&](int) { ++count; });
+        for_each_candidate(i, [&](int, bool near) { count += near; });
         counts(i) = count;
       });
   int total = 0;
@@ -317,26 +329,42 @@ int ContactSearch::rebuild(ParticleState& state)
   const NeighborList list = current_;
   Kokkos::parallel_for(
       "millsim::neighbor_fill", range(n), KOKKOS_LAMBDA(const int i) {
+        // Every candidate is stored and only a near one kept (the next
+        // overwrites a far one); a far one after the last near one would
+        // spill into the next particle's slots, hence s < end.
         int s = list.offsets(i);
-        const int from_i = permutation(i);
-        for_each_candidate(i, [&](int j) {
-          PairSlot slot{{0, 0, 0}, static_cast<std::uint32_t>(j) << 1};
-          // The pair was held under the lower of the two old indices, with
-          // that owner's spring: negate it if the owner is now the other one.
-          const int from_j = permutation(j);
-          const int owner = from_i < from_j ? from_i : from_j;
-          const int other = from_i < from_j ? from_j : from_i;
-          const float sign = from_i < from_j ? 1.0f : -1.0f;
-          for (int o = carried_offsets(owner); o < carried_offsets(owner + 1); ++o) {
-            const PairSlot& before = carried(o);
-            if (before.partner() == other) {
+        const int end = list.offsets(i + 1);
+        for_each_candidate(i, [&](int j, bool near) {
+          if (s < end) list.slots(s) = PairSlot{{0, 0, 0}, static_cast<std::uint32_t>(j) << 1};
+          s += near;
+        });
+      });
+
+  // 5. The springs carried over, each to its pair's new slot: the pairs in
+  //    contact are few (about one per particle or less), so they look up the
+  //    new list, not every listed pair the old one. A pair was held under the
+  //    lower of its two old indices with that owner's spring; negate it if
+  //    the owner is now the other one. (A pair in contact at the last step is
+  //    within the skin, so the new list has it.)
+  const auto new_index = in_scratch<int>(scratch_, static_cast<std::size_t>(n), static_cast<std::size_t>(n) + 1);  // after the carried offsets
+  Kokkos::parallel_for(
+      "millsim::inverse_permutation", range(n), KOKKOS_LAMBDA(const int i) { new_index(permutation(i)) = i; });
+  Kokkos::parallel_for(
+      "millsim::restore_history", range(n), KOKKOS_LAMBDA(const int from) {
+        for (int o = carried_offsets(from); o < carried_offsets(from + 1); ++o) {
+          const PairSlot& before = carried(o);
+          const int a = new_index(from), b = new_index(before.partner());
+          const int owner = a < b ? a : b, partner = a < b ? b : a;
+          const float sign = a < b ? 1.0f : -1.0f;
+          for (int s = list.offsets(owner); s < list.offsets(owner + 1); ++s) {
+            PairSlot& slot = list.slots(s);
+            if (slot.partner() == partner) {
               for (int d = 0; d < 3; ++d) slot.spring[d] = sign * before.spring[d];
               slot.set_touching(true);
               break;
             }
           }
-          list.slots(s++) = slot;
-        });
+        }
       });
 
   // Between rebuilds the scratch holds the reference positions of the

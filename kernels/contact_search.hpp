@@ -135,11 +135,12 @@ private:
   View<int*> permutation_;  // new index → old index
   View<int*> cell_start_;   // cell_count + 1
   NeighborList current_;
-  // 16 bytes per particle: within a rebuild first the sort keys, then each
-  // field, 16 bytes of it at a time, on its way to the new order, then the
-  // offsets of the histories carried over (those of the pairs in contact,
-  // set aside in the old order while the old list is overwritten, in an
-  // array that lives only for the rebuild); between rebuilds the positions
+  // 16 bytes per particle: within a rebuild first each particle's cell for
+  // the sort, then each field, 16 bytes of it at a time, on its way to the
+  // new order, then the offsets of the histories carried over (those of the
+  // pairs in contact, set aside in the old order while the old list is
+  // overwritten, in an array that lives only for the rebuild) and the
+  // inverse of the permutation; between rebuilds the positions
   // at the last build in single precision, for the displacement check (which
   // allows for their rounding).
   View<Real* [2]> scratch_;

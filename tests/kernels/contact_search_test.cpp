@@ -1,5 +1,6 @@
 // Contact search against brute force: the cell grid covers the domain, the
-// half neighbour list holds exactly the pairs within contact distance plus
+// rebuild orders the particles by cell and then by former index, the half
+// neighbour list holds exactly the pairs within contact distance plus
 // skin, once each; spring histories follow their pair through a rebuild that
 // reorders the particles (negated when the owner changes); and the colour
 // classes of the force sweep never let two parallel units write to one
@@ -96,6 +97,16 @@ void shift(const View<Real* [4]>& x, Real dx, Real dz, Real first_dx)
       });
 }
 
+// Every particle moved by dx along x, wrapped into [0, length).
+void shift_around(const View<Real* [4]>& x, Real dx, Real length)
+{
+  Kokkos::parallel_for(
+      "test::shift_around", range(x.extent(0)), KOKKOS_LAMBDA(const int i) {
+        const Real moved = x(i, 0) + dx;
+        x(i, 0) = moved < length ? moved : moved - length;
+      });
+}
+
 // A search over the 2 cm box of random_particles, for particles of radius ≤ 1.5 mm.
 ContactSearch box_search(const coupling::InitialParticles& p, Real skin)
 {
@@ -124,6 +135,42 @@ TEST(ContactSearch, ListsExactlyThePairsWithinReachOnce)
   EXPECT_EQ(listed_pairs(state, search.list(), slots), expected);
   EXPECT_EQ(slots, expected.size()) << "no pair listed twice";
   EXPECT_FALSE(search.needs_rebuild(state)) << "nothing moved";
+}
+
+// The rebuild's order against a sort done here: by cell (the cell computed
+// from the grid), then by the index before the rebuild, with cell_start at
+// the first particle of each cell, and the same again after the particles
+// moved (the second sort starts from the first one's order). Many particles
+// share a cell here (2000 in 6³ cells), so the order within a cell, which the
+// kernel restores after placing them with atomics, is tested too.
+TEST(ContactSearch, RebuildSortsByCellThenByFormerIndex)
+{
+  auto p = random_particles(2000, 4);
+  ParticleState state = coupling::upload_particles(p);
+  const Real lower[3] = {0, 0, 0}, upper[3] = {0.02, 0.02, 0.02};
+  const CellGrid grid = make_cell_grid(lower, upper, 3.3e-3, p.radius.size());
+  ContactSearch search(grid, 0.3e-3, p.radius.size());
+  for (int round = 0; round < 2; ++round) {
+    auto before = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state.position);
+    const auto cell_of = [&](int i) {
+      int c[3];
+      for (int d = 0; d < 3; ++d)
+        c[d] = std::clamp(static_cast<int>((before(i, d) - grid.lower[d]) / grid.cell_size), 0, grid.dims[d] - 1);
+      return c[0] + grid.dims[0] * (c[1] + grid.dims[1] * c[2]);
+    };
+    std::vector<std::pair<int, int>> expected;  // (cell, former index) in order
+    for (int i = 0; i < 2000; ++i) expected.push_back({cell_of(i), i});
+    std::sort(expected.begin(), expected.end());
+    ASSERT_EQ(search.rebuild(state), 0);
+    auto permutation = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), search.permutation());
+    auto cell_start = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), search.list().cell_start);
+    for (int k = 0; k < 2000; ++k) ASSERT_EQ(permutation(k), expected[k].second) << "round " << round << ", place " << k;
+    for (int c = 0; c <= grid.cell_count(); ++c) {
+      const auto first = std::lower_bound(expected.begin(), expected.end(), std::make_pair(c, -1)) - expected.begin();
+      ASSERT_EQ(cell_start(c), first) << "round " << round << ", cell " << c;
+    }
+    shift_around(state.position, 0.007, 0.02);
+  }
 }
 
 TEST(ContactSearch, SpringHistoryFollowsItsPairThroughARebuild)
