@@ -77,26 +77,6 @@ ParticleTotals particle_totals(const ParticleState& state, const Vector3& gravit
   return totals;
 }
 
-Real half_step_power_correction(const ParticleState& state, const Vector3& gravity)
-{
-  const auto f = state.force;
-  const auto t = state.torque;
-  const ParticleMass m(state);
-  const auto x = state.position;
-  const Real gx = gravity[0], gy = gravity[1], gz = gravity[2];
-  Real sum = 0;
-  Kokkos::parallel_reduce(
-      "millsim::half_step_power_correction", range(state.size()),
-      KOKKOS_LAMBDA(const int i, Real& acc) {
-        const Real fx = f(i, 0), fy = f(i, 1), fz = f(i, 2);
-        const Real m_i = m(i);
-        acc += (fx * fx + fy * fy + fz * fz) / m_i + fx * gx + fy * gy + fz * gz +
-               (t(i, 0) * t(i, 0) + t(i, 1) * t(i, 1) + t(i, 2) * t(i, 2)) / sphere_inertia(m_i, x(i, 3));
-      },
-      sum);
-  return sum;
-}
-
 int first_non_finite_particle(const ParticleState& state)
 {
   const auto position = state.position;

@@ -16,13 +16,6 @@ struct ParticleTotals {
 
 ParticleTotals particle_totals(const ParticleState& state, const Vector3& gravity);
 
-// Σ_i (|F_i|²/m_i + F_i·g + |τ_i|²/I_i), W/s: the contact kernels evaluate
-// the power of the contact forces at the half-step velocities v − ½·a·Δt that
-// velocity Verlet has when the forces are computed; the power at the
-// full-step velocities (what changes the kinetic energy to second order) is
-// that minus ½·Δt times this sum (the energy balance of a run).
-Real half_step_power_correction(const ParticleState& state, const Vector3& gravity);
-
 // Index of the lowest-numbered particle whose position or velocity is NaN or
 // infinite, or -1 when all are finite.
 int first_non_finite_particle(const ParticleState& state);

@@ -20,6 +20,9 @@ public:
   // (J: by the contacts, or in a mill without media by the fluid's resolved
   // viscous dissipation) and the part of the power that went into the fluid (W).
   void add(double t, double dt, double torque, double power, double absorbed, double fluid_power);
+  // Absorbed work (J) of a step already added inside the window, known only
+  // after it.
+  void add_absorbed(double absorbed) { absorbed_work_ += absorbed; }
 
   // The media's energy (kinetic + rotational + potential, J) when the window
   // opens and when it closes.

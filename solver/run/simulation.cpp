@@ -263,8 +263,19 @@ private:
   {
     if (!half_kick_deferred_) return;
     auto timer = timers_.measure("integrate");
-    half_kick(world_.particles, scene_.gravity, dt_);
+    Real correction = 0;
+    half_kick(world_.particles, scene_.gravity, dt_, correction_pending_ ? &correction : nullptr);
+    if (correction_pending_) take_power_correction(correction);
     half_kick_deferred_ = false;
+  }
+
+  // The contacts' work of the last step at the full-step velocities: its
+  // half-step correction (half_step_power_correction) taken off, once the
+  // kick that applies that step's forces has summed it.
+  void take_power_correction(Real correction)
+  {
+    power_->add_absorbed(-0.5 * dt_ * dt_ * correction);
+    correction_pending_ = false;
   }
 
   // Velocity Verlet: kick, drift, forces at the new positions, kick. Gravity
@@ -280,7 +291,9 @@ private:
     double torque = 0, power = 0, absorbed = 0;
     if (!fluid_only()) {
       auto timer = timers_.measure("integrate");
-      kick_and_drift(world_.particles, scene_.gravity, dt_, half_kick_deferred_);
+      Real correction = 0;
+      kick_and_drift(world_.particles, scene_.gravity, dt_, half_kick_deferred_, correction_pending_ ? &correction : nullptr);
+      if (correction_pending_) take_power_correction(correction);
       half_kick_deferred_ = false;
     }
     if (dem_) {
@@ -306,11 +319,10 @@ private:
         for (std::size_t p = 0; p < torques.size(); ++p)
           if (world_.meshes.parts[p].rotation.turns()) torque += torques[p];
         power += dem_->drive_power();
-        // Work into the contacts at the full-step velocities (see
-        // half_step_power_correction), only needed inside the window.
+        // Work into the contacts, to be brought to the full-step velocities
+        // inside the window by the next kick of these forces (take_power_correction).
         absorbed = dem_->absorbed_work();
-        if (power_->window_open((step - 1) * dt_))
-          absorbed -= 0.5 * dt_ * dt_ * half_step_power_correction(world_.particles, scene_.gravity);
+        correction_pending_ = power_->window_open((step - 1) * dt_);
       }
     } else if (!fluid_only()) {
       clear_forces(world_.particles);
@@ -507,6 +519,8 @@ private:
 
   void write_summary(const std::string& status, const SimulationError* failure)
   {
+    // A run stopped after a step's forces and before their kick.
+    if (correction_pending_) take_power_correction(half_step_power_correction(world_.particles, scene_.gravity));
     nlohmann::ordered_json s;
     s["status"] = status;
     s["millsim_version"] = millsim_version();
@@ -571,6 +585,7 @@ private:
   std::optional<io::TimeseriesWriter> timeseries_;
   int interrupted_by_ = 0;  // the signal that stopped the run (InterruptionGuard), or 0
   bool half_kick_deferred_ = false;  // the particles' velocities are half a step behind (advance)
+  bool correction_pending_ = false;  // the last step's absorbed work awaits its half-step correction (take_power_correction)
   long long last_output_step_ = 0;
 };
 

@@ -145,6 +145,40 @@ TEST(MotionIntegration, FusedKickAndDriftEqualsKickThenDriftBitwise)
     }
 }
 
+// The power correction the kicks sum while they apply the forces, and the
+// one summed apart, against Σ |F|²/m + F·g + |T|²/I written out here with
+// m = ρ·4/3·π·r³ and I = 2/5·m·r²: within 1e-13 relative (50 terms of a few
+// roundings each, the mass and inertia formed in another order), and the
+// kick itself unchanged by the summing (bitwise, against a kick without it).
+TEST(MotionIntegration, KicksSumTheHalfStepPowerCorrectionOfTheirForces)
+{
+  auto [summed, plain] = two_loaded_copies();
+  const Vector3 g{0.4, -1.0, -9.81};
+  const auto initial = spread_of_particles(50);
+  double expected = 0;
+  for (int i = 0; i < 50; ++i) {
+    const double r = initial.radius[i], m = 3900 * 4.0 / 3.0 * M_PI * r * r * r, inertia = 0.4 * m * r * r;
+    const double f = 1e-4 * (i + 1), t = 1e-9 * (i + 1);  // two_loaded_copies: F along x, T about z
+    expected += f * f / m + f * g[0] + t * t / inertia;
+  }
+  const Real apart = half_step_power_correction(summed, g);
+  Real by_kick = 0, by_half_kick = 0;
+  kick_and_drift(summed, g, 1e-4, true, &by_kick);
+  kick_and_drift(plain, g, 1e-4, true);
+  half_kick(summed, g, 1e-4, &by_half_kick);
+  half_kick(plain, g, 1e-4);
+  for (const Real sum : {apart, by_kick, by_half_kick}) EXPECT_NEAR(sum, expected, 1e-13 * std::abs(expected));
+  auto va = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), summed.velocity);
+  auto vb = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), plain.velocity);
+  auto xa = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), summed.position);
+  auto xb = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), plain.position);
+  for (std::size_t i = 0; i < summed.size(); ++i)
+    for (int d = 0; d < 3; ++d) {
+      EXPECT_EQ(va(i, d), vb(i, d));
+      EXPECT_EQ(xa(i, d), xb(i, d));
+    }
+}
+
 TEST(MotionIntegration, DeferredHalfKickIsTheSameVelocityVerletStep)
 {
   // Velocity Verlet's closing half kick of one step and the opening one of
