@@ -64,10 +64,10 @@ struct CellIndexer {
 // value, not a branch, so that the callers count and store without a jump
 // that the random outcome would mispredict. Particles are sorted by cell, so
 // those are in i's cell after i and in the later of the 27 cells around it.
-// The three cells of a row
-// (along x) hold consecutive indices, so each row is one index range: the
-// rows y ≥ iy of i's layer and y = iy − 1 .. iy + 1 of the next, scanned in
-// that order (earlier cells of i's own row hold only j < i).
+// The three cells of a row (along x) hold consecutive indices, so each row is
+// one index range: the rows y ≥ iy of i's layer and y = iy − 1 .. iy + 1 of
+// the next, scanned in that order (earlier cells of i's own row hold only
+// j < i).
 struct LaterNeighbours {
   CellIndexer indexer;
   View<Real* [4]> x;  // x, y, z, radius

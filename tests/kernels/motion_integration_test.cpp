@@ -125,6 +125,16 @@ std::array<ParticleState, 2> two_loaded_copies()
   return copies;
 }
 
+// The first three columns of two particle fields the same to the bit.
+template <class Field>
+void expect_same_bits(const Field& a, const Field& b)
+{
+  auto ha = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), a);
+  auto hb = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), b);
+  for (std::size_t i = 0; i < ha.extent(0); ++i)
+    for (int d = 0; d < 3; ++d) EXPECT_EQ(ha(i, d), hb(i, d)) << "particle " << i << ", component " << d;
+}
+
 TEST(MotionIntegration, FusedKickAndDriftEqualsKickThenDriftBitwise)
 {
   auto [a, b] = two_loaded_copies();
@@ -134,15 +144,8 @@ TEST(MotionIntegration, FusedKickAndDriftEqualsKickThenDriftBitwise)
     drift(a, 1e-4);
     kick_and_drift(b, g, 1e-4);
   }
-  auto xa = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), a.position);
-  auto xb = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), b.position);
-  auto wa = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), a.angular_velocity);
-  auto wb = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), b.angular_velocity);
-  for (std::size_t i = 0; i < a.size(); ++i)
-    for (int d = 0; d < 3; ++d) {
-      EXPECT_EQ(xa(i, d), xb(i, d));
-      EXPECT_EQ(wa(i, d), wb(i, d));
-    }
+  expect_same_bits(a.position, b.position);
+  expect_same_bits(a.angular_velocity, b.angular_velocity);
 }
 
 // The power correction the kicks sum while they apply the forces, and the
@@ -168,15 +171,8 @@ TEST(MotionIntegration, KicksSumTheHalfStepPowerCorrectionOfTheirForces)
   half_kick(summed, g, 1e-4, &by_half_kick);
   half_kick(plain, g, 1e-4);
   for (const Real sum : {apart, by_kick, by_half_kick}) EXPECT_NEAR(sum, expected, 1e-13 * std::abs(expected));
-  auto va = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), summed.velocity);
-  auto vb = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), plain.velocity);
-  auto xa = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), summed.position);
-  auto xb = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), plain.position);
-  for (std::size_t i = 0; i < summed.size(); ++i)
-    for (int d = 0; d < 3; ++d) {
-      EXPECT_EQ(va(i, d), vb(i, d));
-      EXPECT_EQ(xa(i, d), xb(i, d));
-    }
+  expect_same_bits(summed.velocity, plain.velocity);
+  expect_same_bits(summed.position, plain.position);
 }
 
 TEST(MotionIntegration, DeferredHalfKickIsTheSameVelocityVerletStep)
