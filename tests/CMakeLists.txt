@@ -40,7 +40,7 @@ millsim_test(solver_unit_tests unit
   solver/scene_reference_test.cpp
   solver/scene_validation_test.cpp)
 millsim_test(cli_tests unit app/cli_test.cpp app/stopped_run_test.cpp app/run_directory_test.cpp)
-millsim_test(cli_verification_tests verification app/ballistic_run_test.cpp app/fluid_run_test.cpp app/growth_test.cpp app/mill_run_test.cpp app/reproducibility_test.cpp
+millsim_test(cli_verification_tests verification app/ballistic_run_test.cpp app/demo_run_test.cpp app/fluid_run_test.cpp app/growth_test.cpp app/mill_run_test.cpp app/reproducibility_test.cpp
   app/restart_test.cpp)
 millsim_test(dem_verification_tests verification
   verification/chung_ooi_test.cpp

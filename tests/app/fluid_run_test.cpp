@@ -14,7 +14,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -29,17 +29,9 @@ std::filesystem::path fluid_column_scene()
 // The last row of a run's timeseries.csv, by column name (without the unit).
 double last_value(const std::filesystem::path& dir, const std::string& name)
 {
-  std::istringstream table(slurp(dir / "timeseries.csv"));
-  std::string header, line, last;
-  std::getline(table, header);
-  while (std::getline(table, line))
-    if (!line.empty()) last = line;
-  std::istringstream names(header), values(last);
-  std::string n, v;
-  while (std::getline(names, n, ',') && std::getline(values, v, ','))
-    if (n.rfind(name + " [", 0) == 0) return std::stod(v);
-  ADD_FAILURE() << "no column " << name;
-  return 0.0;
+  const std::vector<double> column = timeseries_column(dir, name);
+  if (column.empty()) throw std::runtime_error("timeseries.csv has no rows");
+  return column.back();
 }
 
 TEST(FluidRun, ColumnAtRestIsHydrostaticInTheOutputs)

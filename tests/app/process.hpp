@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -76,6 +77,27 @@ inline std::string frame_dataset(std::size_t frame, const std::string& dataset)
   char index[24];
   std::snprintf(index, sizeof index, "%06zu", frame);
   return "frames/" + std::string(index) + "/" + dataset;
+}
+
+// Every row's value in one column of a run's timeseries.csv, the column
+// named without its unit ("total_energy" for "total_energy [J]").
+inline std::vector<double> timeseries_column(const std::filesystem::path& dir, const std::string& name)
+{
+  std::istringstream table(slurp(dir / "timeseries.csv"));
+  std::string header, line, cell;
+  std::getline(table, header);
+  std::istringstream names(header);
+  std::size_t column = 0;
+  while (std::getline(names, cell, ',') && cell.rfind(name + " [", 0) != 0) ++column;
+  if (cell.rfind(name + " [", 0) != 0) throw std::runtime_error("timeseries.csv has no column " + name);
+  std::vector<double> values;
+  while (std::getline(table, line)) {
+    if (line.empty()) continue;
+    std::istringstream row(line);
+    for (std::size_t c = 0; c <= column; ++c) std::getline(row, cell, ',');
+    values.push_back(std::stod(cell));
+  }
+  return values;
 }
 
 inline std::filesystem::path demo_scene() { return std::filesystem::path(MILLSIM_SOURCE_DIR) / "scenes" / "demo.toml"; }
