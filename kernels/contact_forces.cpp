@@ -1,5 +1,6 @@
 #include "contact_forces.hpp"
 #include "contact_sums.hpp"
+#include "ordered_sum.hpp"
 #include "prefetch.hpp"
 #include "sorted_lists.hpp"
 
@@ -53,8 +54,8 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
   ContactSums total;
   for (int colour = 0; colour < colouring.colours(); ++colour) {
     ContactSums sums;
-    Kokkos::parallel_reduce(
-        "millsim::particle_contact_forces", balanced_range(colouring.size(colour)),
+    ordered_sum(
+        "millsim::particle_contact_forces", colouring.size(colour),
         KOKKOS_LAMBDA(const int q, ContactSums& acc) {
           int first_cell, last_cell;
           colouring.unit(colour, q, first_cell, last_cell);
@@ -145,7 +146,7 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
             }
           }
         },
-        Kokkos::Sum<ContactSums>(sums));
+        sums);
     ContactSums::accumulate(total, sums);
   }
   return {total.max_ratio, total.worst, total.touching, 0, total.work};

@@ -1,0 +1,42 @@
+#pragma once
+// A sum over a range on a dynamic schedule whose result does not depend on
+// which thread took which part. Kokkos' reduction adds each thread's share
+// and then the shares, so on a dynamic schedule (threads take chunks as they
+// finish) the grouping of a floating-point sum follows the threads' timing:
+// the contacts' work of the same scene on the same threads differed in its
+// last bits between two runs (summary.json's energy balance). Here, on a
+// host backend, each index's sum is kept in a slot of its own and the slots
+// are added in index order after the pass; each index is one unit of work
+// (a layer of cells), so there are few. On a GPU, Kokkos' reduction, whose
+// order is set by the launch, not by timing.
+
+#include "types.hpp"
+
+#include <vector>
+
+namespace millsim {
+
+// body(q, Sums& acc) for q in [0, n), on a dynamic schedule; the sum of the
+// accs, in order of q, into `result` (Sums: zero when value-initialised, +=).
+template <class Sums, class Body>
+void ordered_sum(const char* name, int n, const Body& body, Sums& result)
+{
+  if (!Kokkos::SpaceAccessibility<Kokkos::HostSpace, MemorySpace>::accessible) {
+    Kokkos::parallel_reduce(name, balanced_range(static_cast<std::size_t>(n)), body, Kokkos::Sum<Sums>(result));
+    return;
+  }
+  std::vector<Sums> slots(static_cast<std::size_t>(n));
+  Sums* const slot = slots.data();
+  Kokkos::parallel_for(
+      name, balanced_range(static_cast<std::size_t>(n)), KOKKOS_LAMBDA(const int q) {
+        Sums acc{};
+        body(q, acc);
+        slot[q] = acc;
+      });
+  Kokkos::fence();
+  Sums total{};
+  for (const Sums& s : slots) total += s;
+  result = total;
+}
+
+}  // namespace millsim
