@@ -6,9 +6,10 @@
 // the contacts' work of the same scene on the same threads differed in its
 // last bits between two runs (summary.json's energy balance). Here, on a
 // host backend, each index's sum is kept in a slot of its own and the slots
-// are added in index order after the pass; each index is one unit of work
-// (a layer of cells), so there are few. On a GPU, Kokkos' reduction, whose
-// order is set by the launch, not by timing.
+// are added in index order after the pass, so an index should be a
+// sizeable piece of work (in the bead–bead kernel, a layer of cells: a few
+// dozen a pass). On a GPU, Kokkos' reduction, whose order is set by the
+// launch, not by timing.
 
 #include "types.hpp"
 
