@@ -12,6 +12,23 @@
 namespace millsim {
 namespace {
 
+// ordered_sum of terms(q) with uneven work per index (up to 4000 square
+// roots), so that the threads take the indices in a different split from run
+// to run. A free function: nvcc takes no device lambda in a test's body.
+double sum_with_uneven_work(const View<double*>& terms)
+{
+  double sum = -1;
+  ordered_sum(
+      "test::ordered_sum", static_cast<int>(terms.extent(0)),
+      KOKKOS_LAMBDA(const int q, double& acc) {
+        double busy = 0;
+        for (int k = 0; k < (q * 7919) % 4000; ++k) busy += math::sqrt(static_cast<double>(k));
+        acc += terms(q) + 0 * busy;
+      },
+      sum);
+  return sum;
+}
+
 TEST(OrderedSum, AddsTheUnitsInIndexOrderWhateverThreadTookThem)
 {
   // Terms from 1e-8 to 1e8 with both signs: their double sum changes in the
@@ -38,17 +55,7 @@ TEST(OrderedSum, AddsTheUnitsInIndexOrderWhateverThreadTookThem)
   for (int q = 0; q < n; ++q) host(q) = term[q];
   Kokkos::deep_copy(terms, host);
   for (int run = 0; run < 20; ++run) {
-    double sum = -1;
-    // Uneven work per index (up to 4000 square roots), so that the threads
-    // take the indices in a different split from run to run.
-    ordered_sum(
-        "test::ordered_sum", n,
-        KOKKOS_LAMBDA(const int q, double& acc) {
-          double busy = 0;
-          for (int k = 0; k < (q * 7919) % 4000; ++k) busy += math::sqrt(static_cast<double>(k));
-          acc += terms(q) + 0 * busy;
-        },
-        sum);
+    const double sum = sum_with_uneven_work(terms);
     if (Kokkos::SpaceAccessibility<Kokkos::HostSpace, MemorySpace>::accessible) {
       EXPECT_EQ(sum, expected) << "run " << run;  // bitwise: the same additions in the same order
     } else {
