@@ -20,6 +20,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 namespace millsim::testing {
@@ -75,7 +76,7 @@ TEST(DemoRun, TheFallingBedSettlesAtRestInsideItsBox)
       const double gap = std::min(x[3 * i + d], upper[d] - x[3 * i + d]);
       EXPECT_GE(gap, 0.99 * radius[i]) << "bead " << i << " axis " << d;
     }
-    const double v = 4.0 / 3.0 * 3.14159265358979323846 * radius[i] * radius[i] * radius[i];
+    const double v = 4.0 / 3.0 * M_PI * radius[i] * radius[i] * radius[i];
     centre_height += v * x[3 * i + 2];
     bead_volume += v;
   }
