@@ -142,13 +142,16 @@ MeshContactSummary mesh_contact_forces(const ParticleState& state, MeshWalls& wa
   const auto bin_start = walls.bin_start;
   const auto bin_triangles = walls.bin_triangles;
   const RevolvedFootprint footprint = walls.footprint;
-  const auto wear = walls.wear_depth;
+  const Real wear_coefficient = walls.wear_coefficient;
+  // Only the threads' copies start each step from zero: where there are no
+  // copies (Serial, GPU) the adds go into wear_depth itself.
+  if (wear_coefficient > 0) walls.wear_added.reset_except(walls.wear_depth);
+  const auto wear_added = walls.wear_added;
   const auto history = contacts.history();
   const auto candidates = contacts.particles();
   const int part_count = walls.part_count();
   const int triangles = walls.triangle_count();
   const int edges = walls.edge_count;
-  const Real wear_coefficient = walls.wear_coefficient;
   const int candidate_count = contacts.count();
   // The candidates lie scattered over the particles' index range: a later
   // candidate's rows are asked for this far ahead (prefetch.hpp), its
@@ -313,8 +316,8 @@ MeshContactSummary mesh_contact_forces(const ParticleState& state, MeshWalls& wa
           acc.torque[contact.part] += dot(r.torque_j, m.axis) - dot(cross(lever, r.force), m.axis);
           // Archard (paper Sec. 4.3): depth rate (k/H)·p·|v_slide| with p = F_n/A.
           if (wear_coefficient > 0 && r.normal_force > 0)
-            Kokkos::atomic_add(&wear(contact.triangle),
-                               wear_coefficient * r.normal_force * norm(r.tangential_velocity) * dt / area(contact.triangle));
+            wear_added.access()(contact.triangle) +=
+                wear_coefficient * r.normal_force * norm(r.tangential_velocity) * dt / area(contact.triangle);
           acc.contacts.record_overlap(g.overlap, r_i, i, r.absorbed_power * dt);
         }
         for (int k = 0; k < mesh_contacts_per_particle; ++k) history(q, k) = after[k];
@@ -322,6 +325,7 @@ MeshContactSummary mesh_contact_forces(const ParticleState& state, MeshWalls& wa
         add_to_row(torque, i, t);
       },
       Kokkos::Sum<MeshSums>(sums));
+  if (wear_coefficient > 0) Kokkos::Experimental::contribute(walls.wear_depth, walls.wear_added);
 
   MeshContactSummary summary;
   summary.contacts = {sums.contacts.max_ratio, sums.contacts.worst, 0, sums.contacts.touching, sums.contacts.work};

@@ -25,6 +25,8 @@
 #include "contact_forces.hpp"
 #include "laws/triangle_distance.hpp"
 
+#include <Kokkos_ScatterView.hpp>
+
 namespace millsim {
 
 // Parts per scene (casing, shaft, nine discs, STL parts): the torque
@@ -102,6 +104,14 @@ struct MeshWalls {
   View<int*> bin_start;       // all parts' bins + 1
   View<int*> bin_triangles;   // triangle indices, bin by bin
   View<Real*> wear_depth;     // m, Archard, accumulated per triangle
+  // The step's wear adds. With OpenMP each thread adds into a copy of its
+  // own, and the copies are then added to wear_depth in thread order: with the
+  // kernel's static schedule each thread meets its contacts in candidate
+  // order, so the wear is the same to the bit from run to run
+  // (docs/verification.md, Reproducibility). Atomic adds from both threads
+  // to one triangle would be summed in the order the threads got there.
+  // Serial adds into wear_depth itself; a GPU adds into it atomically.
+  Kokkos::Experimental::ScatterView<Real*, Kokkos::LayoutRight, DeviceType> wear_added;
   int edge_count = 0;
   int vertex_count = 0;
   Real wear_coefficient = 0;  // k/H, 1/Pa: wear depth rate (k/H)·p·|v_slide|

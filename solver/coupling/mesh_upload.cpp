@@ -166,6 +166,7 @@ MeshWalls upload_mesh_walls(const std::vector<MeshPartInput>& parts, Real reach,
   walls.topology = View<int* [7]>("millsim::mesh_topology", triangle_total);
   walls.area = View<Real*>("millsim::mesh_area", triangle_total);
   walls.wear_depth = View<Real*>("millsim::wear_depth", triangle_total);
+  if (wear_coefficient > 0) walls.wear_added = Kokkos::Experimental::create_scatter_view(walls.wear_depth);
   walls.wear_coefficient = wear_coefficient;
   auto host_parts = Kokkos::create_mirror_view(walls.parts);
   auto corners = Kokkos::create_mirror_view(walls.corners);

@@ -214,6 +214,49 @@ TEST(MeshWall, BeadHeldOnARotatingDiscGivesCoulombTorqueAndArchardWear)
   EXPECT_NEAR(h.positions()[0].x, rho, 1e-9);
 }
 
+TEST(MeshWall, WearOfManyBeadsSlidingOnFewTrianglesIsTheSameToTheBitInEveryRun)
+{
+  // 1251 beads resting on a disc of 8 sectors that turns under them:
+  // each step every sector gets the wear of about 150 contacts, from the
+  // candidates of both threads. Summed by atomic adds, the order of those adds
+  // (and so the last bits of the wear) would follow the threads' timing; the
+  // wear must instead be the same to the bit in every run at a fixed thread
+  // count, as the rest of the state is (docs/verification.md, Reproducibility).
+  if (ExecutionSpace().concurrency() < 2) GTEST_SKIP() << "one thread: no order of threads to vary";
+  const double omega = 10.0, mu = 0.5, k_over_h = 1e-12, g = 9.81;
+  geometry::TriangleMesh disc;
+  disc.name = "disc";
+  const geometry::Revolution around{{0, 0, 0}, 8};
+  geometry::add_ring(disc, around, 0, 0, 0.06, 1, true);
+  geometry::add_ring(disc, around, -0.01, 0, 0.06, 1, false);
+  geometry::add_tube(disc, around, 0.06, -0.01, 0, 1, false);
+
+  const double m = sphere_mass(radius, density);
+  std::vector<Vec3> x, v;
+  for (double px = -0.05; px <= 0.05; px += 2.5 * radius)
+    for (double py = -0.05; py <= 0.05; py += 2.5 * radius)
+      if (px * px + py * py < 0.05 * 0.05) {
+        x.push_back({px, py, radius - m * g / stiffness});
+        v.push_back({0, 0, 0});
+      }
+  const double dt = closed_form_contact_time(0.1) / 200;
+  const auto run = [&] {
+    DemHarness h(spheres(x, v, radius, density), stiffness, {damping_ratio_for(0.1), 2.0 / 7.0, 0.0, mu, 0.0}, {}, -0.1, 0.1);
+    h.use_meshes({disc}, stiffness, {omega}, {0, 0, 0}, {0, 0, 1}, k_over_h);
+    for (int k = 0; k < 500; ++k) h.step(dt, {0, 0, -g});
+    return h.wear_depth();
+  };
+  const std::vector<double> first = run();
+  int worn = 0;
+  for (double depth : first) worn += depth > 0 ? 1 : 0;
+  ASSERT_GE(worn, 8) << "every sector of the top face carries beads";
+  for (int repeat = 0; repeat < 5; ++repeat) {
+    const std::vector<double> again = run();
+    ASSERT_EQ(again.size(), first.size());
+    for (std::size_t t = 0; t < first.size(); ++t) EXPECT_EQ(again[t], first[t]) << "triangle " << t << ", repeat " << repeat;
+  }
+}
+
 }  // namespace
 }  // namespace millsim::testing
 
