@@ -111,7 +111,7 @@ struct MeshWalls {
   // (docs/verification.md, Reproducibility). Atomic adds from both threads
   // to one triangle would be summed in the order the threads got there.
   // Serial adds into wear_depth itself; a GPU adds into it atomically.
-  Kokkos::Experimental::ScatterView<Real*, Kokkos::LayoutRight, DeviceType> wear_added;
+  Kokkos::Experimental::ScatterView<Real*, View<Real*>::array_layout, DeviceType> wear_added;
   int edge_count = 0;
   int vertex_count = 0;
   Real wear_coefficient = 0;  // k/H, 1/Pa: wear depth rate (k/H)·p·|v_slide|

@@ -149,6 +149,19 @@ TEST(MeshWall, ObliqueSlidingImpactEqualsTheAnalyticPlane)
   EXPECT_GT(norm(w), 100.0);
 }
 
+// A closed disc of radius 60 mm and thickness 10 mm, top face at z = 0, about
+// the z axis: `segments` around, its faces in `rings` rings.
+geometry::TriangleMesh disc_mesh(int segments, int rings)
+{
+  geometry::TriangleMesh disc;
+  disc.name = "disc";
+  const geometry::Revolution around{{0, 0, 0}, segments};
+  geometry::add_ring(disc, around, 0, 0, 0.06, rings, true);
+  geometry::add_ring(disc, around, -0.01, 0, 0.06, rings, false);
+  geometry::add_tube(disc, around, 0.06, -0.01, 0, 1, false);
+  return disc;
+}
+
 TEST(MeshWall, BeadHeldOnARotatingDiscGivesCoulombTorqueAndArchardWear)
 {
   // A disc of radius 60 mm, top face at z = 0, turning at ω about z; a bead
@@ -157,12 +170,7 @@ TEST(MeshWall, BeadHeldOnARotatingDiscGivesCoulombTorqueAndArchardWear)
   // ω·ρ. Closed forms: torque on the disc −μ·F_n·ρ; wear volume
   // (k/H)·F_n·ω·ρ·t (VALIDATION.md §8).
   const double omega = 10.0, rho = 0.04, mu = 0.5, k_over_h = 1e-12, g = 9.81;
-  geometry::TriangleMesh disc;
-  disc.name = "disc";
-  const geometry::Revolution around{{0, 0, 0}, 64};
-  geometry::add_ring(disc, around, 0, 0, 0.06, 6, true);
-  geometry::add_ring(disc, around, -0.01, 0, 0.06, 6, false);
-  geometry::add_tube(disc, around, 0.06, -0.01, 0, 1, false);
+  const geometry::TriangleMesh disc = disc_mesh(64, 6);
 
   const double m = sphere_mass(radius, density);
   const double dt = closed_form_contact_time(0.1) / 200;
@@ -224,12 +232,7 @@ TEST(MeshWall, WearOfManyBeadsSlidingOnFewTrianglesIsTheSameToTheBitInEveryRun)
   // count, as the rest of the state is (docs/verification.md, Reproducibility).
   if (ExecutionSpace().concurrency() < 2) GTEST_SKIP() << "one thread: no order of threads to vary";
   const double omega = 10.0, mu = 0.5, k_over_h = 1e-12, g = 9.81;
-  geometry::TriangleMesh disc;
-  disc.name = "disc";
-  const geometry::Revolution around{{0, 0, 0}, 8};
-  geometry::add_ring(disc, around, 0, 0, 0.06, 1, true);
-  geometry::add_ring(disc, around, -0.01, 0, 0.06, 1, false);
-  geometry::add_tube(disc, around, 0.06, -0.01, 0, 1, false);
+  const geometry::TriangleMesh disc = disc_mesh(8, 1);
 
   const double m = sphere_mass(radius, density);
   std::vector<Vec3> x, v;
