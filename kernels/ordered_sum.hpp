@@ -26,7 +26,10 @@ void ordered_sum(const char* name, int n, const Body& body, Sums& result)
     Kokkos::parallel_reduce(name, balanced_range(static_cast<std::size_t>(n)), body, Kokkos::Sum<Sums>(result));
     return;
   }
-  std::vector<Sums> slots(static_cast<std::size_t>(n));
+  // Kept between calls (two a step in the bead–bead kernel): no allocation
+  // once the largest n has been seen.
+  thread_local std::vector<Sums> slots;
+  slots.resize(static_cast<std::size_t>(n));
   Sums* const slot = slots.data();
   Kokkos::parallel_for(
       name, balanced_range(static_cast<std::size_t>(n)), KOKKOS_LAMBDA(const int q) {
@@ -36,7 +39,7 @@ void ordered_sum(const char* name, int n, const Body& body, Sums& result)
       });
   Kokkos::fence();
   Sums total{};
-  for (const Sums& s : slots) total += s;
+  for (int q = 0; q < n; ++q) total += slot[q];
   result = total;
 }
 
