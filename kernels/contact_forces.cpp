@@ -1,6 +1,7 @@
 #include "contact_forces.hpp"
 #include "contact_sums.hpp"
 #include "ordered_sum.hpp"
+#include "packed_rows.hpp"
 #include "prefetch.hpp"
 #include "sorted_lists.hpp"
 
@@ -14,11 +15,12 @@ using namespace contact_detail;
 ContactSummary particle_contact_forces(const ParticleState& state, NeighborList& list, const MaterialPairTable& pairs, Real dt,
                                        const CollisionSpectrum& spectrum)
 {
-  const auto x = state.position;
-  const auto v = state.velocity;
-  const auto w = state.angular_velocity;
-  const auto force = state.force;
-  const auto torque = state.torque;
+  // Rows with a constant stride on host layouts (packed_rows.hpp).
+  const auto x = rows_of(state.position);
+  const auto v = rows_of(state.velocity);
+  const auto w = rows_of(state.angular_velocity);
+  const auto force = rows_of(state.force);
+  const auto torque = rows_of(state.torque);
   const auto material = state.material;
   const auto solids = state.solids;
   const auto offsets = list.offsets;
@@ -250,11 +252,12 @@ ContactSummary wall_contact_forces(const ParticleState& state, WallContacts& con
 {
   const auto candidates = contacts.particles();
   const int candidate_count = contacts.count();
-  const auto x = state.position;
-  const auto v = state.velocity;
-  const auto w = state.angular_velocity;
-  const auto force = state.force;
-  const auto torque = state.torque;
+  // Rows with a constant stride on host layouts (packed_rows.hpp).
+  const auto x = rows_of(state.position);
+  const auto v = rows_of(state.velocity);
+  const auto w = rows_of(state.angular_velocity);
+  const auto force = rows_of(state.force);
+  const auto torque = rows_of(state.torque);
   const auto material = state.material;
   const auto solids = state.solids;
   const auto offsets = contacts.offsets();

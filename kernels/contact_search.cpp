@@ -1,4 +1,5 @@
 #include "contact_search.hpp"
+#include "packed_rows.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -155,6 +156,22 @@ ReferencePositions reference_positions(const View<Real* [2]>& scratch)
   return ReferencePositions(reinterpret_cast<float*>(scratch.data()), scratch.extent(0));
 }
 
+// ContactSearch::needs_rebuild's test for particles [from, to) on packed rows
+// (4 doubles of position and radius, 4 floats of reference position): 1 if
+// any has moved more than `allowed` less its reference's rounding.
+KOKKOS_INLINE_FUNCTION int moved_beyond(const Real* __restrict__ x, const float* __restrict__ x0, const int from, const int to,
+                                        const Real allowed, const Real rounding)
+{
+  int any = 0;
+  for (int i = from; i < to; ++i) {
+    const Real x0x = x0[4 * i], x0y = x0[4 * i + 1], x0z = x0[4 * i + 2];
+    const Real dx = x[4 * i] - x0x, dy = x[4 * i + 1] - x0y, dz = x[4 * i + 2] - x0z;
+    const Real slack = allowed - rounding * (math::fabs(x0x) + math::fabs(x0y) + math::fabs(x0z));
+    any |= static_cast<int>(!(slack > 0)) | static_cast<int>(!(dx * dx + dy * dy + dz * dz <= slack * slack));  // no branch: vectorised
+  }
+  return any;
+}
+
 NeighborList allocate_list(std::size_t particles, std::size_t slots)
 {
   NeighborList list;
@@ -191,6 +208,20 @@ bool ContactSearch::needs_rebuild(const ParticleState& state, Real growth) const
   // is held to allowed minus that.
   const Real rounding = Real(1) / (1 << 24);
   int moved = 0;
+  if (packed_rows(x) && packed_rows(x0)) {
+    // In blocks of particles through plain pointers, which the compiler
+    // vectorises (packed_rows.hpp); the same test.
+    const int n = static_cast<int>(state.size());
+    constexpr int block = 1024;
+    Kokkos::parallel_reduce(
+        "millsim::displacement_check", range((n + block - 1) / block),
+        KOKKOS_LAMBDA(const int b, int& any) {
+          const int to = b * block + block < n ? b * block + block : n;
+          if (moved_beyond(x.data(), x0.data(), b * block, to, allowed, rounding)) any = 1;  // not |=: Max starts from the smallest int
+        },
+        Kokkos::Max<int>(moved));
+    return moved > 0;
+  }
   Kokkos::parallel_reduce(
       "millsim::displacement_check", range(state.size()),
       KOKKOS_LAMBDA(const int i, int& any) {

@@ -1,6 +1,7 @@
 #include "mesh_contact.hpp"
 
 #include "contact_sums.hpp"
+#include "packed_rows.hpp"
 #include "prefetch.hpp"
 #include "sorted_lists.hpp"
 
@@ -128,11 +129,12 @@ void MeshContacts::update(const ParticleState& state, const MeshWalls& walls, co
 MeshContactSummary mesh_contact_forces(const ParticleState& state, MeshWalls& walls, MeshContacts& contacts,
                                        const MaterialPairTable& pairs, Real dt)
 {
-  const auto x = state.position;
-  const auto v = state.velocity;
-  const auto w = state.angular_velocity;
-  const auto force = state.force;
-  const auto torque = state.torque;
+  // Rows with a constant stride on host layouts (packed_rows.hpp).
+  const auto x = rows_of(state.position);
+  const auto v = rows_of(state.velocity);
+  const auto w = rows_of(state.angular_velocity);
+  const auto force = rows_of(state.force);
+  const auto torque = rows_of(state.torque);
   const auto material = state.material;
   const auto solids = state.solids;
   const auto parts = walls.parts;

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <map>
 #include <random>
 #include <set>
@@ -135,6 +136,44 @@ TEST(ContactSearch, ListsExactlyThePairsWithinReachOnce)
   EXPECT_EQ(listed_pairs(state, search.list(), slots), expected);
   EXPECT_EQ(slots, expected.size()) << "no pair listed twice";
   EXPECT_FALSE(search.needs_rebuild(state)) << "nothing moved";
+}
+
+// The displacement check against its definition: a rebuild is due once some
+// particle is farther than half the skin (less the growth of the radii) from
+// where the last build saw it. Each particle tried in turn, moved by 0.999 and
+// by 1.001 of the allowance along a slanted direction: the 0.1% margins (150
+// nm here) are far above the check's rounding of its float reference
+// positions (2⁻²⁴ of |x| + |y| + |z| ≤ 6 cm, 4 nm), so each answer is exact.
+// The particles cover several of the check's blocks of 1024 and a partial one.
+TEST(ContactSearch, AsksForARebuildExactlyWhenAParticleHasMovedHalfTheSkin)
+{
+  const auto p = random_particles(3000, 11);
+  ParticleState state = coupling::upload_particles(p);
+  const Real skin = 0.3e-3;
+  ContactSearch search = box_search(p, skin);
+  search.rebuild(state);
+  auto host = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state.position);
+  const auto original = Kokkos::create_mirror(state.position);
+  Kokkos::deep_copy(original, host);
+  const Real direction[3] = {2.0 / 7.0, -3.0 / 7.0, 6.0 / 7.0};  // a unit vector
+  const auto moved = [&](int k, Real distance, Real growth) {
+    Kokkos::deep_copy(host, original);
+    for (int d = 0; d < 3; ++d) host(k, d) += distance * direction[d];
+    Kokkos::deep_copy(state.position, host);
+    return search.needs_rebuild(state, growth);
+  };
+  const Real half = 0.5 * skin;
+  for (int k : {0, 1, 1023, 1024, 2047, 2048, 2500, 2999}) {
+    EXPECT_FALSE(moved(k, 0.999 * half, 0)) << "particle " << k;
+    EXPECT_TRUE(moved(k, 1.001 * half, 0)) << "particle " << k;
+    EXPECT_TRUE(moved(k, -1.001 * half, 0)) << "particle " << k;
+    // Growth of the radii since the build takes its share of the skin.
+    EXPECT_FALSE(moved(k, 0.999 * (half - 0.2 * skin), 0.2 * skin)) << "particle " << k;
+    EXPECT_TRUE(moved(k, 1.001 * (half - 0.2 * skin), 0.2 * skin)) << "particle " << k;
+    EXPECT_TRUE(moved(k, std::numeric_limits<Real>::quiet_NaN(), 0)) << "particle " << k << " at NaN";
+  }
+  EXPECT_TRUE(moved(0, 0, half)) << "growth of the whole half skin";
+  EXPECT_FALSE(moved(0, 0, 0)) << "nothing moved";
 }
 
 // The rebuild's order against a sort done here: by cell (the cell computed
