@@ -38,6 +38,22 @@ void VelocityVerletStep(benchmark::State& state)
 }
 BENCHMARK(VelocityVerletStep)->RangeMultiplier(10)->Range(10000, 1000000)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
+// The step a run takes when nothing reads the full-step velocities: the
+// closing half kick deferred into the opening one (one kick and drift), then
+// the forces cleared.
+void LeapfrogStep(benchmark::State& state)
+{
+  const auto particles = lattice_state(state.range(0));
+  const millsim::Vector3 g{0, 0, -9.81};
+  for (auto _ : state) {
+    millsim::kick_and_drift(particles, g, 1e-6, true);
+    millsim::clear_forces(particles);
+    Kokkos::fence();
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(LeapfrogStep)->RangeMultiplier(10)->Range(10000, 1000000)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
 void ParticleTotals(benchmark::State& state)
 {
   const auto particles = lattice_state(state.range(0));
