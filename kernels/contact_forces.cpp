@@ -1,4 +1,5 @@
 #include "contact_forces.hpp"
+#include "contact_lanes.hpp"
 #include "contact_sums.hpp"
 #include "ordered_sum.hpp"
 #include "packed_rows.hpp"
@@ -36,6 +37,19 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
   // unit of the GPU's colouring is one cell.
   const int row_cells = colouring.layers ? colouring.nx : 1;
   const int layer_cells = colouring.nx * colouring.ny;
+  // An impact (the first step of a bead–bead overlap) into the spectrum, with
+  // its normal energy ½·m*·v_n².
+  const auto count_impact = KOKKOS_LAMBDA(const Real effective_mass, const Real normal_velocity)
+  {
+    const Real energy = Real(0.5) * effective_mass * normal_velocity * normal_velocity;
+    const Real position = energy > 0 ? (math::log10(energy) - log_lowest) * bins_per_decade : Real(-1);
+    if (position >= 0) {  // below the lowest edge: not counted (paper: lower limit 1e-15 J)
+      const int bin = position < last_bin ? static_cast<int>(position) : last_bin;
+      // atomic_add, not atomic_increment: Kokkos 4 deprecates the latter (kept only
+      // with KOKKOS_ENABLE_DEPRECATED_CODE_4) and Kokkos 5 removes it.
+      Kokkos::atomic_add(&counts(bin), 1LL);
+    }
+  };
   // The rows the pairs of cells [first, last) may read or add to (prefetch.hpp).
   const auto prefetch_cells = KOKKOS_LAMBDA(const int first, const int last)
   {
@@ -61,6 +75,33 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
         KOKKOS_LAMBDA(const int q, ContactSums& acc) {
           int first_cell, last_cell;
           colouring.unit(colour, q, first_cell, last_cell);
+#if MILLSIM_CONTACT_LANES
+          // The unit's touching pairs go into lanes and are evaluated a batch
+          // at a time (contact_lanes.hpp); the results are added to both beads'
+          // rows in the order the walk found the pairs. Nothing the walk reads
+          // is written before a batch is evaluated, so deferring is exact.
+          ContactLanes lanes;
+          const auto evaluate = [&]() {
+            evaluate_contact_lanes(lanes, dt);
+            for (int k = 0; k < lanes.count; ++k) {
+              const int i = lanes.owner[k], j = lanes.partner[k];
+              const Vec3 f{lanes.fx[k], lanes.fy[k], lanes.fz[k]};
+              add_to_row(force, i, f);
+              add_to_row(force, j, -f);
+              add_to_row(torque, i, Vec3{lanes.tix[k], lanes.tiy[k], lanes.tiz[k]});
+              add_to_row(torque, j, Vec3{lanes.tjx[k], lanes.tjy[k], lanes.tjz[k]});
+              PairSlot& slot = slots(lanes.slot[k]);
+              slot.spring[0] = static_cast<float>(lanes.spring_x[k]);
+              slot.spring[1] = static_cast<float>(lanes.spring_y[k]);
+              slot.spring[2] = static_cast<float>(lanes.spring_z[k]);
+              if (!slot.touching()) count_impact(lanes.effective_mass[k], lanes.normal_velocity[k]);
+              slot.set_touching(true);
+              const Real r_i = lanes.radius_i[k], r_j = lanes.radius_j[k];
+              acc.record_overlap(lanes.overlap[k], r_i < r_j ? r_i : r_j, i, lanes.absorbed_power[k] * dt);
+            }
+            lanes.count = 0;
+          };
+#endif
           // A cell row's partners are in its own row and the next one, and in
           // three rows of the next layer (the half stencil, contact_search.cpp):
           // the rows the next cell row adds to these are asked for while this
@@ -80,7 +121,9 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
               const int material_i = material(i);
               const SolidMaterial& solid_i = solids(material_i);
               const Real m_i = solid_i.mass(r_i), s_i = solid_i.stiffness_factor(r_i);
+#if !MILLSIM_CONTACT_LANES
               Vec3 f{0, 0, 0}, t{0, 0, 0};
+#endif
               const int slot_end = offsets(i + 1);
               for (int s = offsets(i); s < slot_end; ++s) {
                 PairSlot& slot = slots(s);
@@ -99,6 +142,16 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
                   }
                   continue;
                 }
+#if MILLSIM_CONTACT_LANES
+                {
+                  const int material_j = material(j);
+                  const SolidMaterial& solid_j = solids(material_j);
+                  if (lanes.add(i, j, s, d, distance2, r_i, r_j, m_i, solid_j.mass(r_j), s_i, solid_j.stiffness_factor(r_j), v_i - row(v, j), w_i,
+                                row(w, j), slot.spring, pairs(material_i, material_j)))
+                    evaluate();
+                  continue;
+                }
+#else
                 const Real distance = math::sqrt(distance2);
                 const Real inverse_distance = inverse_of_root(distance, distance2);
                 const Real overlap = reach - distance;
@@ -130,23 +183,20 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
                 add_to_row(force, j, -r.force);
                 add_to_row(torque, j, r.torque_j);
                 // Impact: the first step of overlap.
-                if (!slot.touching()) {
-                  const Real energy = Real(0.5) * g.effective_mass * r.normal_velocity * r.normal_velocity;
-                  const Real position = energy > 0 ? (math::log10(energy) - log_lowest) * bins_per_decade : Real(-1);
-                  if (position >= 0) {  // below the lowest edge: not counted (paper: lower limit 1e-15 J)
-                    const int bin = position < last_bin ? static_cast<int>(position) : last_bin;
-                    // atomic_add, not atomic_increment: Kokkos 4 deprecates the latter (kept only
-                    // with KOKKOS_ENABLE_DEPRECATED_CODE_4) and Kokkos 5 removes it.
-                    Kokkos::atomic_add(&counts(bin), 1LL);
-                  }
-                }
+                if (!slot.touching()) count_impact(g.effective_mass, r.normal_velocity);
                 slot.set_touching(true);
                 acc.record_overlap(overlap, r_i < r_j ? r_i : r_j, i, r.absorbed_power * dt);
+#endif
               }
+#if !MILLSIM_CONTACT_LANES
               add_to_row(force, i, f);
               add_to_row(torque, i, t);
+#endif
             }
           }
+#if MILLSIM_CONTACT_LANES
+          evaluate();
+#endif
         },
         sums);
     ContactSums::accumulate(total, sums);
