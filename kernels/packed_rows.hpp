@@ -34,12 +34,15 @@ bool packed_rows(const Rows& rows)
          rows.stride_0() == static_cast<std::size_t>(rows.extent(1));
 }
 
-// A packed View's rows, indexed as the View is: rows(i, d).
+// A packed View's rows, indexed as the View is: rows(i, d). The row's offset
+// is formed in pointer width, so that a row's components are one address
+// plus constant displacements (in int, each was sign-extended on its own:
+// three instructions more per listed pair in the pair kernel's walk).
 template <class T, int width>
 struct PackedRows {
   T* rows;
   using array_layout = Kokkos::LayoutRight;
-  KOKKOS_INLINE_FUNCTION T& operator()(const int i, const int d) const { return rows[width * i + d]; }
+  KOKKOS_INLINE_FUNCTION T& operator()(const int i, const int d) const { return rows[static_cast<std::ptrdiff_t>(i) * width + d]; }
   KOKKOS_INLINE_FUNCTION T* data() const { return rows; }
   KOKKOS_INLINE_FUNCTION static constexpr std::size_t extent(int) { return width; }
 };
