@@ -11,6 +11,11 @@
 // of a damped contact; this is the case for which the closed forms of
 // Kruggel-Emden et al. (2007) hold (VALIDATION.md §1), and what LAMMPS'
 // gran/hooke/history and LIGGGHTS' hooke/stiffness do.
+//
+// The bead–bead kernel on host backends evaluates this same law in vector
+// lanes (kernels/contact_lanes.cpp, each branch written as a selection): a
+// change here is a change there, and tests/kernels/contact_lanes_test.cpp
+// fails until both agree.
 
 #include "vector_math.hpp"
 
