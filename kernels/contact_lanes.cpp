@@ -1,6 +1,5 @@
 #include "contact_lanes.hpp"
-#include "particle_state.hpp"
-#include "laws/vector_math.hpp"
+#include "particle_state.hpp"  // sphere_inertia
 
 #include <cmath>
 

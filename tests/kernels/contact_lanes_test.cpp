@@ -68,7 +68,9 @@ Case random_case(std::mt19937_64& rng, int k)
   c.pair.tangential_damping_ratio = k % 3 == 0 ? 0.0 : fraction(rng);
   // μ from 0 (every contact slides) to 1e3 (none does).
   c.pair.sliding_friction = k % 5 == 0 ? 0.0 : (k % 5 == 1 ? 1e3 : fraction(rng));
-  c.pair.rolling_friction = k % 2 == 0 ? 0.0 : (k % 7 == 1 ? 10.0 : 0.02 * fraction(rng));  // 10: the one-step limit acts
+  // μ_r = 10: the one-step limit acts where the relative rolling is slow
+  // (8 of the 1280 contacts with this seed; the spins here are mostly fast).
+  c.pair.rolling_friction = k % 2 == 0 ? 0.0 : (k % 7 == 1 ? 10.0 : 0.02 * fraction(rng));
   return c;
 }
 
