@@ -76,14 +76,32 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
           int first_cell, last_cell;
           colouring.unit(colour, q, first_cell, last_cell);
 #if MILLSIM_CONTACT_LANES
-          // The unit's touching pairs go into lanes and are evaluated a batch
-          // at a time (contact_lanes.hpp); the results are added to both beads'
-          // rows in the order the walk found the pairs. Nothing the walk reads
-          // is written before a batch is evaluated, so deferring is exact.
+          // The walk writes every listed pair's owner and slot into the next
+          // lane and advances past it only if the pair touches: it has no
+          // branch on touching, which the CPU could not predict (about one
+          // listed pair in eight touches, at random) and which, mispredicted,
+          // stalled the walk on each partner's load. A full batch, and the
+          // last of a unit, is then gathered from the state, evaluated
+          // (contact_lanes.hpp) and added to both beads' rows, in the order
+          // the walk found the pairs. Nothing the walk reads is written
+          // before its batch is evaluated, so deferring is exact.
           ContactLanes lanes;
-          const auto evaluate = [&]() {
+          const auto evaluate = [&](const int used) {
+            for (int k = 0; k < used; ++k) {
+              const int i = lanes.owner[k];
+              const PairSlot& slot = slots(lanes.slot[k]);
+              const int j = lanes.partner[k] = slot.partner();
+              const Real r_i = x(i, 3), r_j = x(j, 3);
+              const Vec3 d = row(x, i) - row(x, j);
+              const int material_i = material(i), material_j = material(j);
+              const SolidMaterial &solid_i = solids(material_i), &solid_j = solids(material_j);
+              lanes.set(k, d, dot(d, d), r_i, r_j, solid_i.mass(r_i), solid_j.mass(r_j), solid_i.stiffness_factor(r_i),
+                        solid_j.stiffness_factor(r_j), row(v, i) - row(v, j), row(w, i), row(w, j), slot.spring,
+                        pairs(material_i, material_j));
+            }
+            lanes.count = used;
             evaluate_contact_lanes(lanes, dt);
-            for (int k = 0; k < lanes.count; ++k) {
+            for (int k = 0; k < used; ++k) {
               const int i = lanes.owner[k], j = lanes.partner[k];
               const Vec3 f{lanes.fx[k], lanes.fy[k], lanes.fz[k]};
               add_to_row(force, i, f);
@@ -99,8 +117,9 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
               const Real r_i = lanes.radius_i[k], r_j = lanes.radius_j[k];
               acc.record_overlap(lanes.overlap[k], r_i < r_j ? r_i : r_j, i, lanes.absorbed_power[k] * dt);
             }
-            lanes.count = 0;
           };
+          int lanes_used = 0;  // a local, not the lambda's: the walk keeps it in a register
+          constexpr std::size_t slots_ahead = 2048 / sizeof(PairSlot);
 #endif
           // A cell row's partners are in its own row and the next one, and in
           // three rows of the next layer (the half stencil, contact_search.cpp):
@@ -115,15 +134,45 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
               prefetch_cells(row_cell + 2 * row_cells, row_cell + 3 * row_cells);
               prefetch_cells(row_cell + layer_cells + 2 * row_cells, row_cell + layer_cells + 3 * row_cells);
             }
+#if MILLSIM_CONTACT_LANES
+            for (int i = cell_start(row_cell); i < cell_start(row_cell + row_cells); ++i) {
+              const Vec3 x_i = row(x, i);
+              const Real r_i = x(i, 3);
+              const int slot_end = offsets(i + 1);
+              // The slots 2 kB ahead (about 25 beads' worth) asked for: the
+              // hardware's stream prefetcher alone left the walk waiting on
+              // them (docs/performance.md, thirty-fourth session).
+              prefetch_entry<PrefetchFor::writing>(slots, static_cast<std::size_t>(slot_end) + slots_ahead);
+              for (int s = offsets(i); s < slot_end; ++s) {
+                PairSlot& slot = slots(s);
+                const std::uint32_t link = slot.link;
+                const int j = static_cast<int>(link >> 1);
+                const Vec3 d = x_i - row(x, j);
+                const Real reach = r_i + x(j, 3);
+                const Real distance2 = dot(d, d);
+                const unsigned touches =
+                    static_cast<unsigned>(distance2 < reach * reach) & static_cast<unsigned>(distance2 > negligible_square);  // not apart, centres apart
+                lanes.owner[lanes_used] = i;
+                lanes.slot[lanes_used] = s;
+                lanes_used += static_cast<int>(touches);
+                if (link & ~touches & 1u) {  // the contact has ended (rare): its history goes
+                  slot.set_touching(false);
+                  for (int k = 0; k < 3; ++k) slot.spring[k] = 0;
+                }
+                if (lanes_used == ContactLanes::capacity) {
+                  evaluate(lanes_used);
+                  lanes_used = 0;
+                }
+              }
+            }
+#else
             for (int i = cell_start(row_cell); i < cell_start(row_cell + row_cells); ++i) {
               const Vec3 x_i = row(x, i), v_i = row(v, i), w_i = row(w, i);
               const Real r_i = x(i, 3);
               const int material_i = material(i);
               const SolidMaterial& solid_i = solids(material_i);
               const Real m_i = solid_i.mass(r_i), s_i = solid_i.stiffness_factor(r_i);
-#if !MILLSIM_CONTACT_LANES
               Vec3 f{0, 0, 0}, t{0, 0, 0};
-#endif
               const int slot_end = offsets(i + 1);
               for (int s = offsets(i); s < slot_end; ++s) {
                 PairSlot& slot = slots(s);
@@ -142,16 +191,6 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
                   }
                   continue;
                 }
-#if MILLSIM_CONTACT_LANES
-                {
-                  const int material_j = material(j);
-                  const SolidMaterial& solid_j = solids(material_j);
-                  if (lanes.add(i, j, s, d, distance2, r_i, r_j, m_i, solid_j.mass(r_j), s_i, solid_j.stiffness_factor(r_j), v_i - row(v, j), w_i,
-                                row(w, j), slot.spring, pairs(material_i, material_j)))
-                    evaluate();
-                  continue;
-                }
-#else
                 const Real distance = math::sqrt(distance2);
                 const Real inverse_distance = inverse_of_root(distance, distance2);
                 const Real overlap = reach - distance;
@@ -186,16 +225,14 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
                 if (!slot.touching()) count_impact(g.effective_mass, r.normal_velocity);
                 slot.set_touching(true);
                 acc.record_overlap(overlap, r_i < r_j ? r_i : r_j, i, r.absorbed_power * dt);
-#endif
               }
-#if !MILLSIM_CONTACT_LANES
               add_to_row(force, i, f);
               add_to_row(torque, i, t);
-#endif
             }
+#endif
           }
 #if MILLSIM_CONTACT_LANES
-          evaluate();
+          evaluate(lanes_used);
 #endif
         },
         sums);

@@ -1,14 +1,16 @@
 #pragma once
 // The bead–bead contact law over a batch of contacts at once, on host
-// backends: the pair kernel (contact_forces.cpp) writes the touching pairs its
-// walk finds into a ContactLanes, and evaluate_contact_lanes runs the law over
+// backends: the pair kernel's walk (contact_forces.cpp) writes the touching
+// pairs it finds into a ContactLanes, their inputs are gathered from the
+// state a full batch at a time, and evaluate_contact_lanes runs the law over
 // all of them in one loop that the compiler vectorises (one contact per
 // vector lane: 8 in an AVX-512 register).
 //
 // Why: in the peer scene a touching pair's law, evaluated inline by the walk,
 // costs about 280 instructions with its branches, and the walk over the apart
 // pairs only runs in its shadow (docs/performance.md, thirty-third session).
-// In lanes the law is a few percent of the kernel's time.
+// In lanes the law is a few percent of the kernel's time, and the walk needs
+// no branch on whether a pair touches (thirty-fourth session).
 //
 // The law is linear_contact's (kernels/laws/linear_contact.hpp), written
 // without branches: every case is computed and the right one selected, which
@@ -55,16 +57,15 @@ struct ContactLanes {
   alignas(64) Real tix[capacity], tiy[capacity], tiz[capacity], tjx[capacity], tjy[capacity], tjz[capacity];
   alignas(64) Real normal_velocity[capacity], overlap[capacity], effective_mass[capacity], absorbed_power[capacity];
 
-  // Which pair each lane is: the owner, the partner and the list slot.
+  // Which pair each lane is: the owner, the partner and the list slot (the
+  // pair kernel's; the law does not read them). Lanes [0, count) are used.
   int owner[capacity], partner[capacity], slot[capacity];
   int count = 0;
 
-  // A touching pair into the next lane (the quantities above, in their
-  // order); true when that filled the last lane.
-  bool add(int i, int j, int s, const Vec3& d, Real d2, Real r_i, Real r_j, Real m_i, Real m_j, Real s_i, Real s_j, const Vec3& dv,
-           const Vec3& w_i, const Vec3& w_j, const float spring[3], const MaterialPair& pair)
+  // Lane k's inputs (the quantities above, in their order).
+  void set(int k, const Vec3& d, Real d2, Real r_i, Real r_j, Real m_i, Real m_j, Real s_i, Real s_j, const Vec3& dv, const Vec3& w_i,
+           const Vec3& w_j, const float spring[3], const MaterialPair& pair)
   {
-    const int k = count++;
     dx[k] = d.x;
     dy[k] = d.y;
     dz[k] = d.z;
@@ -93,10 +94,6 @@ struct ContactLanes {
     tangential_damping[k] = pair.tangential_damping_ratio;
     sliding_friction[k] = pair.sliding_friction;
     rolling_friction[k] = pair.rolling_friction;
-    owner[k] = i;
-    partner[k] = j;
-    slot[k] = s;
-    return count == capacity;
   }
 };
 

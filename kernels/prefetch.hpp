@@ -12,6 +12,7 @@
 
 #include "types.hpp"
 
+#include <cstddef>
 #include <type_traits>
 
 // 1 where the compiler can ask (GCC and Clang on a host pass), 0 otherwise: a
@@ -66,6 +67,17 @@ KOKKOS_INLINE_FUNCTION void prefetch_rows(const ViewType& v, int from, int to)
     const char* end = reinterpret_cast<const char*>(v.data() + static_cast<std::size_t>(to) * v.extent(1));
     for (; at < end; at += 64) prefetch_line<use>(at);
   }
+#endif
+}
+
+// Entry k of a rank-1 view, if it has one: its cache line. Changes no value.
+template <PrefetchFor use, class ViewType>
+KOKKOS_INLINE_FUNCTION void prefetch_entry(const ViewType& v, std::size_t k)
+{
+  (void)v;
+  (void)k;
+#if MILLSIM_PREFETCH
+  if (k < v.extent(0)) prefetch_line<use>(reinterpret_cast<const char*>(v.data() + k));
 #endif
 }
 

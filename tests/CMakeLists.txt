@@ -27,7 +27,7 @@ function(millsim_test name label)
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60 DISCOVERY_MODE ${millsim_test_discovery})
 endfunction()
 
-millsim_test(kernels_unit_tests unit kernels/contact_lanes_test.cpp kernels/contact_search_test.cpp kernels/linear_contact_test.cpp kernels/ordered_sum_test.cpp kernels/particle_growth_test.cpp kernels/state_diagnostics_test.cpp kernels/state_gather_test.cpp)
+millsim_test(kernels_unit_tests unit kernels/contact_forces_test.cpp kernels/contact_lanes_test.cpp kernels/contact_search_test.cpp kernels/linear_contact_test.cpp kernels/ordered_sum_test.cpp kernels/particle_growth_test.cpp kernels/state_diagnostics_test.cpp kernels/state_gather_test.cpp)
 millsim_test(kernels_verification_tests verification kernels/motion_integration_test.cpp)
 millsim_test(geometry_unit_tests unit geometry/alpha_mesh_test.cpp geometry/box_mesh_test.cpp geometry/hig5_mill_test.cpp geometry/stl_file_test.cpp geometry/tetrahedra_locator_test.cpp)
 millsim_test(solver_unit_tests unit

@@ -99,7 +99,7 @@ ContactResult inline_law(const Case& c, Real dt, Vec3& spring, Real& overlap, Re
 void load(ContactLanes& lanes, const Case& c)
 {
   const float spring[3] = {static_cast<float>(c.spring.x), static_cast<float>(c.spring.y), static_cast<float>(c.spring.z)};
-  lanes.add(0, 1, 0, c.d, dot(c.d, c.d), c.r_i, c.r_j, c.m_i, c.m_j, c.s_i, c.s_j, c.dv, c.w_i, c.w_j, spring, c.pair);
+  lanes.set(lanes.count++, c.d, dot(c.d, c.d), c.r_i, c.r_j, c.m_i, c.m_j, c.s_i, c.s_j, c.dv, c.w_i, c.w_j, spring, c.pair);
 }
 
 // |a − b| within 1e-12 of the larger of |b| and `scale`: the two forms round
