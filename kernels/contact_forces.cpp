@@ -78,13 +78,14 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
 #if MILLSIM_CONTACT_LANES
           // The walk writes every listed pair's owner and slot into the next
           // lane and advances past it only if the pair touches: it has no
-          // branch on touching, which the CPU could not predict (about one
-          // listed pair in eight touches, at random) and which, mispredicted,
-          // stalled the walk on each partner's load. A full batch, and the
-          // last of a unit, is then gathered from the state, evaluated
-          // (contact_lanes.hpp) and added to both beads' rows, in the order
-          // the walk found the pairs. Nothing the walk reads is written
-          // before its batch is evaluated, so deferring is exact.
+          // branch on touching, which the CPU could not predict (one listed
+          // pair in five to nine touches in the peer scene, at random) and
+          // which, mispredicted, stalled the walk on each partner's load. A
+          // full batch, and the last of a unit, is then gathered from the
+          // state, evaluated (contact_lanes.hpp) and added to both beads'
+          // rows, in the order the walk found the pairs. Nothing the walk
+          // reads is written before its batch is evaluated, so deferring is
+          // exact.
           ContactLanes lanes;
           const auto evaluate = [&](const int used) {
             for (int k = 0; k < used; ++k) {
@@ -151,7 +152,7 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
                 const Real reach = r_i + x(j, 3);
                 const Real distance2 = dot(d, d);
                 const unsigned touches =
-                    static_cast<unsigned>(distance2 < reach * reach) & static_cast<unsigned>(distance2 > negligible_square);  // not apart, centres apart
+                    static_cast<unsigned>(distance2 < reach * reach) & static_cast<unsigned>(distance2 > negligible_square);  // and centres apart: n needs |d| > 0
                 lanes.owner[lanes_used] = i;
                 lanes.slot[lanes_used] = s;
                 lanes_used += static_cast<int>(touches);
