@@ -144,25 +144,33 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
               // hardware's stream prefetcher alone left the walk waiting on
               // them (docs/performance.md, thirty-fourth session).
               prefetch_entry<PrefetchFor::writing>(slots, static_cast<std::size_t>(slot_end) + slots_ahead);
-              for (int s = offsets(i); s < slot_end; ++s) {
-                PairSlot& slot = slots(s);
-                const std::uint32_t link = slot.link;
-                const int j = static_cast<int>(link >> 1);
-                const Vec3 d = x_i - row(x, j);
-                const Real reach = r_i + x(j, 3);
-                const Real distance2 = dot(d, d);
-                const unsigned touches =
-                    static_cast<unsigned>(distance2 < reach * reach) & static_cast<unsigned>(distance2 > negligible_square);  // and centres apart: n needs |d| > 0
-                lanes.owner[lanes_used] = i;
-                lanes.slot[lanes_used] = s;
-                lanes_used += static_cast<int>(touches);
-                if (link & ~touches & 1u) {  // the contact has ended (rare): its history goes
-                  slot.set_touching(false);
-                  for (int k = 0; k < 3; ++k) slot.spring[k] = 0;
-                }
-                if (lanes_used == ContactLanes::capacity) {
+              // The bead's slots, at most a batch's worth at a time (one
+              // chunk but for beads with more listed pairs than lanes): the
+              // batch is evaluated before a chunk that might not fit, so the
+              // walk over a chunk has no call in it, and keeps its pointers
+              // and the bead's values in registers.
+              for (int chunk = offsets(i); chunk < slot_end; chunk += ContactLanes::capacity) {
+                const int chunk_end = slot_end - chunk < ContactLanes::capacity ? slot_end : chunk + ContactLanes::capacity;
+                if (lanes_used + (chunk_end - chunk) > ContactLanes::capacity) {
                   evaluate(lanes_used);
                   lanes_used = 0;
+                }
+                for (int s = chunk; s < chunk_end; ++s) {
+                  PairSlot& slot = slots(s);
+                  const std::uint32_t link = slot.link;
+                  const int j = static_cast<int>(link >> 1);
+                  const Vec3 d = x_i - row(x, j);
+                  const Real reach = r_i + x(j, 3);
+                  const Real distance2 = dot(d, d);
+                  const unsigned touches = static_cast<unsigned>(distance2 < reach * reach) &
+                                           static_cast<unsigned>(distance2 > negligible_square);  // and centres apart: n needs |d| > 0
+                  lanes.owner[lanes_used] = i;
+                  lanes.slot[lanes_used] = s;
+                  lanes_used += static_cast<int>(touches);
+                  if (link & ~touches & 1u) {  // the contact has ended (rare): its history goes
+                    slot.set_touching(false);
+                    for (int k = 0; k < 3; ++k) slot.spring[k] = 0;
+                  }
                 }
               }
             }

@@ -12,10 +12,12 @@
 // The beads overlap by far more than a bed's: 3000 of them, 0.5–1.5 mm in a
 // 2 cm box, about 7 touching pairs a bead. That puts thousands of touching
 // pairs into each unit of the host sweep (a z layer of cells), far more
-// than the walk holds before it hands them on (TouchingPairs) and than one
-// batch of lanes (ContactLanes), so every hand-over is visited many times.
+// than one batch of lanes (ContactLanes) holds, so every hand-over of a
+// batch is visited many times. A second case gives four beads a radius of
+// 3 mm, so that one bead lists more pairs than a batch holds.
 
 #include "kernels/contact_forces.hpp"
+#include "kernels/contact_lanes.hpp"
 #include "kernels/contact_search.hpp"
 #include "kernels/contact_sums.hpp"
 #include "kernels/laws/linear_contact.hpp"
@@ -23,6 +25,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <random>
@@ -175,25 +178,35 @@ void expect_same(const ParticleState& state, const NeighborList& list, const Con
   EXPECT_EQ(flagged, static_cast<long long>(history.size())) << "step " << step << ": every touching pair is listed";
 }
 
-TEST(ParticleContactForces, EqualTheLawSummedOverEveryTouchingPairByBruteForce)
+// 3000 beads as above, the first `large` of them of radius 3 mm instead:
+// one of those lists some 60 pairs, more than a batch of lanes holds, which
+// the walk takes a batch's worth at a time.
+void expect_brute_force_sums(int large)
 {
   std::mt19937_64 random(11);
   std::uniform_real_distribution<double> u(0.0, 0.02), r(0.5e-3, 1.5e-3), speed(-1, 1), spin(-500, 500), step(-40e-6, 40e-6);
   coupling::InitialParticles p;
   const int n = 3000;
+  const double r_large = 3e-3;
   for (int i = 0; i < n; ++i) {
     p.position.push_back({u(random), u(random), u(random)});
     p.velocity.push_back({speed(random), speed(random), speed(random)});
     p.angular_velocity.push_back({spin(random), spin(random), spin(random)});
-    p.radius.push_back(r(random));
+    p.radius.push_back(i < large ? r_large : r(random));
     p.material.push_back(i % 3 == 0 ? 1 : 0);
   }
   p.solids = solids;
   ParticleState state = coupling::upload_particles(p);
   const Real skin = 0.3e-3, lower[3] = {0, 0, 0}, upper[3] = {0.02, 0.02, 0.02};
-  ContactSearch search(make_cell_grid(lower, upper, 2 * 1.5e-3 + skin, n), skin, n);
+  const Real r_max = large > 0 ? r_large : 1.5e-3;
+  ContactSearch search(make_cell_grid(lower, upper, 2 * r_max + skin, n), skin, n);
   ASSERT_EQ(search.rebuild(state), 0);
-
+  if (large > 0) {
+    const auto offsets = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), search.list().offsets);
+    int most = 0;
+    for (int i = 0; i < n; ++i) most = std::max(most, offsets(i + 1) - offsets(i));
+    ASSERT_GT(most, ContactLanes::capacity) << "the test needs a bead with more listed pairs than a batch holds";
+  }
   MaterialPairTable pairs("test::pairs", 2, 2);
   const auto pairs_host = Kokkos::create_mirror_view(pairs);
   for (int a = 0; a < 2; ++a)
@@ -225,6 +238,10 @@ TEST(ParticleContactForces, EqualTheLawSummedOverEveryTouchingPairByBruteForce)
     EXPECT_EQ(counted_impacts(spectrum), impacts) << "step " << k;
   }
 }
+
+TEST(ParticleContactForces, EqualTheLawSummedOverEveryTouchingPairByBruteForce) { expect_brute_force_sums(0); }
+
+TEST(ParticleContactForces, EqualTheBruteForceSumsWithBeadsListingMorePairsThanABatch) { expect_brute_force_sums(4); }
 
 }  // namespace
 }  // namespace millsim
