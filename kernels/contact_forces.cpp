@@ -86,7 +86,7 @@ ContactSummary particle_contact_forces(const ParticleState& state, NeighborList&
           // rows, in the order the walk found the pairs. Nothing the walk
           // reads is written before its batch is evaluated, so deferring is
           // exact.
-          ContactLanes lanes;
+          ContactLanes lanes{};  // zeros in the lanes past a short batch (evaluate_contact_lanes)
           const auto evaluate = [&](const int used) {
             for (int k = 0; k < used; ++k) {
               const int i = lanes.owner[k];

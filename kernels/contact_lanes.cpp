@@ -26,7 +26,14 @@ inline void put(Real* x, Real* y, Real* z, int k, const Vec3& a)
 
 void evaluate_contact_lanes(ContactLanes& c, Real dt)
 {
-  const int count = c.count;
+  // The lanes up to the next multiple of 8 are evaluated too, and their
+  // results not read: a whole vector costs less than the scalar remainder
+  // that GCC leaves after the vector loop (a batch of 27 took three vectors
+  // and three scalar passes of the law), and batches end short of 32 where
+  // the next bead's slots might not fit (docs/performance.md, thirty-fourth
+  // session).
+  static_assert(ContactLanes::capacity % 8 == 0, "whole vectors of 8 lanes");
+  const int count = (c.count + 7) & ~7;
 #pragma omp simd
   for (int k = 0; k < count; ++k) {
     // Geometry, as the pair kernel forms it: n = d/|d| with 1/|d| = |d|·(1/d²),

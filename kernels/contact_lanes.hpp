@@ -97,7 +97,11 @@ struct ContactLanes {
   }
 };
 
-// The law for lanes [0, count) of `lanes`, time step dt (s).
+// The law for lanes [0, count) of `lanes`, time step dt (s): their results,
+// and their springs replaced. Lanes from count up to the next multiple of 8
+// are evaluated as well, from whatever they hold, and their results are not
+// to be read; a ContactLanes made with `{}` holds zeros there until its lanes
+// are first filled.
 void evaluate_contact_lanes(ContactLanes& lanes, Real dt);
 
 }  // namespace millsim

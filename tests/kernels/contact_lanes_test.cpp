@@ -128,7 +128,7 @@ TEST(ContactLanes, GiveTheInlineLawsResultsInEveryBranch)
   for (int batch = 0; batch < 40; ++batch) {
     // 29 lanes: a full vector, and a remainder the loop's epilogue takes.
     const int count = batch % 2 == 0 ? ContactLanes::capacity : 29;
-    ContactLanes lanes;
+    ContactLanes lanes{};
     std::vector<Case> cases;
     for (int k = 0; k < count; ++k) {
       cases.push_back(random_case(rng, batch * ContactLanes::capacity + k));
