@@ -51,7 +51,8 @@ struct History {
 };
 
 struct Expected {
-  std::vector<Vec3> force, torque, scale;  // per bead; scale: the sum of |contribution|, N (force) and N·m (torque)
+  std::vector<Vec3> force, torque;                // per bead, N and N·m
+  std::vector<Vec3> force_scale, torque_scale;    // per bead: the sums of the contributions' magnitudes
   long long touching = 0;
   long long fresh = 0;    // contacts begun this step
   long long impacts = 0;  // those of them at or above the spectrum's lowest energy
@@ -70,8 +71,7 @@ Expected brute_force(const ParticleState& state, Real dt, Real lowest_energy, st
   const auto magnitude = [](const Vec3& a) { return Vec3{std::abs(a.x), std::abs(a.y), std::abs(a.z)}; };
   Expected e;
   e.force.assign(n, Vec3{0, 0, 0});
-  e.torque = e.scale = e.force;
-  std::vector<Vec3> torque_scale(n, Vec3{0, 0, 0});
+  e.torque = e.force_scale = e.torque_scale = e.force;
   for (int i = 0; i < n; ++i)
     for (int j = i + 1; j < n; ++j) {
       const Vec3 d = row3(x, i) - row3(x, j);
@@ -106,14 +106,15 @@ Expected brute_force(const ParticleState& state, Real dt, Real lowest_energy, st
       e.force[j] = e.force[j] - r.force;
       e.torque[i] = e.torque[i] + r.torque_i;
       e.torque[j] = e.torque[j] + r.torque_j;
-      e.scale[i] = e.scale[i] + magnitude(r.force);
-      e.scale[j] = e.scale[j] + magnitude(r.force);
-      torque_scale[i] = torque_scale[i] + magnitude(r.torque_i);
-      torque_scale[j] = torque_scale[j] + magnitude(r.torque_j);
+      e.force_scale[i] = e.force_scale[i] + magnitude(r.force);
+      e.force_scale[j] = e.force_scale[j] + magnitude(r.force);
+      e.torque_scale[i] = e.torque_scale[i] + magnitude(r.torque_i);
+      e.torque_scale[j] = e.torque_scale[j] + magnitude(r.torque_j);
     }
-  e.scale.insert(e.scale.end(), torque_scale.begin(), torque_scale.end());
   return e;
 }
+
+Real component(const Vec3& a, int d) { return d == 0 ? a.x : d == 1 ? a.y : a.z; }
 
 long long counted_impacts(const CollisionSpectrum& spectrum)
 {
@@ -140,11 +141,9 @@ void expect_same(const ParticleState& state, const NeighborList& list, const Con
   int wrong = 0;
   for (int i = 0; i < n && wrong < 10; ++i)
     for (int d = 0; d < 3; ++d) {
-      const Real f_scale = d == 0 ? e.scale[i].x : d == 1 ? e.scale[i].y : e.scale[i].z;
-      const Real t_scale = d == 0 ? e.scale[n + i].x : d == 1 ? e.scale[n + i].y : e.scale[n + i].z;
-      const Real f = d == 0 ? e.force[i].x : d == 1 ? e.force[i].y : e.force[i].z;
-      const Real t = d == 0 ? e.torque[i].x : d == 1 ? e.torque[i].y : e.torque[i].z;
-      if (std::abs(force(i, d) - f) > tolerance * f_scale || std::abs(torque(i, d) - t) > tolerance * t_scale) {
+      const Real f = component(e.force[i], d), t = component(e.torque[i], d);
+      if (std::abs(force(i, d) - f) > tolerance * component(e.force_scale[i], d) ||
+          std::abs(torque(i, d) - t) > tolerance * component(e.torque_scale[i], d)) {
         ADD_FAILURE() << "step " << step << ", bead " << i << ", component " << d << ": force " << force(i, d) << " N, expected " << f
                       << "; torque " << torque(i, d) << " N·m, expected " << t;
         ++wrong;
